@@ -1,0 +1,83 @@
+#include "coop/behaviors/params.hpp"
+
+#include <cmath>
+#include <sstream>
+
+namespace coop {
+namespace {
+
+#define COOP_REAL(key, lo, hi, doc) {#key, lo, hi, false, &BehaviorParams::key, nullptr, doc}
+#define COOP_INT(key, lo, hi, doc) {#key, lo, hi, true, nullptr, &BehaviorParams::key, doc}
+
+const BehaviorParamInfo kTable[] = {
+    COOP_REAL(d1d2_threshold_px, 1.0, 500.0, "Δτ, pixels"),
+    COOP_REAL(push_gain_s_per_px, 0.0, 1.0, "k of the push duration, s/px"),
+    COOP_REAL(push_min_s, 0.1, 60.0, "T_min, s"),
+    COOP_REAL(push_max_s, 0.1, 60.0, "T_max, s"),
+    COOP_REAL(align_push_s, 0.1, 60.0, "ALIGN BOX push time, s"),
+    COOP_REAL(min_ir_threshold, 0.0, 1023.0, "I_min, IR units"),
+    COOP_REAL(max_ir_threshold, 0.0, 1023.0, "push-contact IR, IR units"),
+    COOP_REAL(ir_diff_threshold, 0.0, 1023.0, "δ, IR units"),
+    COOP_REAL(ir_change_threshold, 0.0, 1023.0, "box-moved IR change, IR units"),
+    COOP_REAL(peer_wait_timeout_s, 0.0, 600.0, "peer wait timeout, s"),
+    COOP_REAL(reposition_timeout_s, 0.0, 600.0, "reposition timeout, s"),
+    COOP_REAL(approach_timeout_s, 0.0, 600.0, "approach timeout, s"),
+    COOP_REAL(backoff_distance_m, 0.0, 1.0, "backoff distance, m"),
+    COOP_REAL(cruise_speed_mps, 0.0, 0.81, "cruise speed, m/s"),
+    COOP_REAL(push_speed_mps, 0.0, 0.81, "push speed, m/s"),
+    COOP_REAL(creep_speed_mps, 0.0, 0.81, "creep speed, m/s"),
+    COOP_REAL(turn_speed_mps, 0.0, 0.81, "turn wheel speed, m/s"),
+    COOP_REAL(steer_gain, 0.0, 2.0, "approach steering bias, fraction of cruise"),
+    COOP_REAL(jerk_pulse_s, 0.01, 10.0, "jerk pulse, s"),
+    COOP_INT(jerk_pulses, 1, 100, "pulses per jerk"),
+    COOP_REAL(search_probe_s, 0.1, 60.0, "search heading probe, s"),
+    COOP_REAL(search_drive_s, 0.1, 60.0, "search forward leg, s"),
+    COOP_REAL(go_around_distance_m, 0.0, 1.0, "go-around clearance, m"),
+    COOP_REAL(observer_max_age_s, 0.0, 60.0, "Observer staleness limit, s"),
+    COOP_REAL(red_min_fraction, 0.0, 1.0, "eye red fraction, 0–1"),
+};
+
+#undef COOP_REAL
+#undef COOP_INT
+
+}  // namespace
+
+const BehaviorParamInfo* behavior_param_table(std::size_t* count) {
+  *count = sizeof(kTable) / sizeof(kTable[0]);
+  return kTable;
+}
+
+const BehaviorParamInfo* find_behavior_param(const std::string& key) {
+  for (const auto& info : kTable) {
+    if (key == info.key) return &info;
+  }
+  return nullptr;
+}
+
+std::string set_behavior_param(BehaviorParams& params, const std::string& key, double value) {
+  const BehaviorParamInfo* info = find_behavior_param(key);
+  if (!info) return "unknown behaviour parameter '" + key + "'";
+  std::ostringstream why;
+  if (!std::isfinite(value) || value < info->min_value || value > info->max_value) {
+    why << key << " = " << value << " is out of range [" << info->min_value << ", "
+        << info->max_value << "]";
+    return why.str();
+  }
+  if (info->is_integer) {
+    if (value != std::floor(value)) return key + " must be a whole number";
+    params.*(info->int_field) = static_cast<int>(value);
+  } else {
+    params.*(info->real_field) = value;
+  }
+  return std::string();
+}
+
+std::string check_behavior_params(const BehaviorParams& params) {
+  if (params.push_min_s > params.push_max_s) return "push_min_s must not exceed push_max_s";
+  if (params.min_ir_threshold > params.max_ir_threshold) {
+    return "min_ir_threshold must not exceed max_ir_threshold";
+  }
+  return std::string();
+}
+
+}  // namespace coop
