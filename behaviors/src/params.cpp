@@ -6,8 +6,10 @@
 namespace coop {
 namespace {
 
-#define COOP_REAL(key, lo, hi, doc) {#key, lo, hi, false, &BehaviorParams::key, nullptr, doc}
-#define COOP_INT(key, lo, hi, doc) {#key, lo, hi, true, nullptr, &BehaviorParams::key, doc}
+#define COOP_REAL(key, lo, hi, doc) \
+  { #key, lo, hi, false, &BehaviorParams::key, nullptr, doc }
+#define COOP_INT(key, lo, hi, doc) \
+  { #key, lo, hi, true, nullptr, &BehaviorParams::key, doc }
 
 const BehaviorParamInfo kTable[] = {
     COOP_REAL(d1d2_threshold_px, 1.0, 500.0, "Δτ, pixels"),
@@ -35,6 +37,25 @@ const BehaviorParamInfo kTable[] = {
     COOP_REAL(go_around_distance_m, 0.0, 1.0, "go-around clearance, m"),
     COOP_REAL(observer_max_age_s, 0.0, 60.0, "Observer staleness limit, s"),
     COOP_REAL(red_min_fraction, 0.0, 1.0, "eye red fraction, 0–1"),
+    COOP_REAL(wheel_base_m, 0.01, 1.0, "axle length for timed spins, m"),
+    COOP_REAL(red_hue_tolerance_rad, 0.0, 3.1416, "eye red hue tolerance, rad"),
+    COOP_REAL(red_min_saturation, 0.0, 1.0, "eye red saturation, 0–1"),
+    COOP_REAL(red_min_value, 0.0, 1.0, "eye red value, 0–1"),
+    COOP_REAL(eye_centre_band, 0.0, 1.0, "eye centre band, fraction of half-width"),
+    COOP_REAL(dark_max_value, 0.0, 1.0, "eye blind below this mean value, 0–1"),
+    COOP_REAL(red_lost_s, 0.0, 60.0, "red lost for this long → SEARCH, s"),
+    COOP_REAL(search_heading_tolerance_rad, 0.0, 3.1416, "search bearing tolerance, rad"),
+    COOP_REAL(search_min_move_px, 0.0, 500.0, "search heading probe minimum move, px"),
+    COOP_REAL(wrong_side_margin_px, 0.0, 500.0, "wrong-side axis margin, px"),
+    COOP_REAL(reposition_pulse_s, 0.01, 10.0, "reposition squaring pulse, s"),
+    COOP_REAL(settle_s, 0.0, 60.0, "settle after a push, s"),
+    COOP_REAL(observer_wait_s, 0.0, 600.0, "wait for valid Observer points, s"),
+    COOP_REAL(align_yield_s, 0.0, 600.0, "align yield hold-off, s"),
+    COOP_REAL(progress_min_px, 0.0, 500.0, "progress threshold, px"),
+    COOP_INT(backoff_stuck_count, 1, 100, "backoffs in a row before a jerk"),
+    COOP_REAL(go_around_timeout_s, 0.0, 600.0, "go-around timeout, s"),
+    COOP_REAL(go_around_extra_s, 0.0, 60.0, "go-around extra follow time, s"),
+    COOP_REAL(go_around_lost_s, 0.0, 600.0, "go-around lost-box timeout, s"),
 };
 
 #undef COOP_REAL

@@ -1,11 +1,14 @@
 // The thesis's behaviour-based state machine for one robot. C++14; sees only platform/.
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <string>
 #include <vector>
 
+#include "coop/behaviors/box_math.hpp"
 #include "coop/behaviors/params.hpp"
+#include "coop/behaviors/red_blob.hpp"
 #include "coop/platform/robot.hpp"
 
 namespace coop {
@@ -25,6 +28,7 @@ enum class BehaviorState : std::uint8_t {
 constexpr int kBehaviorStateCount = 10;
 
 const char* to_string(BehaviorState state);
+const char* to_string(Status status);
 
 /// One logged transition: when, from, to, and the stimulus that caused it.
 struct Transition {
@@ -51,8 +55,124 @@ class Controller {
   /// Seconds spent in each state so far, indexed by BehaviorState.
   const std::vector<double>& time_in_state_s() const;
 
+  /// D1, D2 and Δ as last computed from the Observer's points (for logs).
+  const BoxMeasure& last_measure() const { return measure_; }
+  /// The push duration T of the last COOPERATIVE PUSH, seconds (0 before the first).
+  double last_push_duration_s() const { return last_push_s_; }
+  /// The eye's last red-blob result.
+  const RedBlob& last_blob() const { return blob_; }
+  /// BACKOFFs in a row since the robot last docked (READY TO PUSH).
+  int backoff_streak() const { return backoff_streak_; }
+  /// SEARCH's last heading estimate, radians in Observer image axes (atan2(dy, dx), y down);
+  /// meaningful only when search_heading_known().
+  double search_heading_image_rad() const { return heading_img_rad_; }
+  bool search_heading_known() const { return heading_known_; }
+  /// The wheel command of the last tick, m/s.
+  double command_left_mps() const { return cmd_left_mps_; }
+  double command_right_mps() const { return cmd_right_mps_; }
+
  private:
-  // Owned by the behaviours work: the state machine's members go here.
+  // Steps inside a state; each has a deadline on the passed-in clock.
+  enum class Phase : std::uint8_t {
+    kMain,
+    kSpin,
+    kStraight,
+    kPulse,
+    kPush,
+    kSettle,
+    kWait,
+    kTurnIn
+  };
+
+  void sense(double now_s, Robot& robot);
+  void enter(BehaviorState next, const char* stimulus, double now_s, bool resuming = false);
+  void drive(double left_mps, double right_mps);
+  void spin(double ccw_rad, double now_s);  ///< timed spin in place, sets the phase deadline
+
+  void tick_search(double now_s);
+  void tick_approach(double now_s);
+  void tick_reposition(double now_s);
+  void tick_ready(double now_s);
+  void tick_align(double now_s);
+  void tick_cooperative(double now_s);
+  void tick_backoff(double now_s);
+  void tick_go_around(double now_s);
+  void tick_jerk(double now_s);
+  void tick_stopped(double now_s);
+
+  void search_random_spin(double now_s);
+  void search_end_leg(double now_s);
+  void search_start_leg(double duration_s, double now_s);
+  bool box_found_decide(double now_s);  ///< red seen in SEARCH: picks GO AROUND or APPROACH
+
+  // Queries on this tick's readings.
+  int ir_front() const;
+  int ir_front_max() const;  ///< largest of front-left, front and front-right
+  int ir_diff() const;       ///< IR_FL − IR_FR
+  bool docked() const;       ///< IR_FRONT > max and |IR_FL − IR_FR| ≤ δ
+  void save_ir_baseline();
+  bool box_moved() const;  ///< a front IR changed by more than ir_change_threshold
+  bool any_peer(Status status) const;
+  bool all_peers(Status status) const;
+  bool lower_id_peer_active() const;
+  bool settled(double now_s) const;  ///< settle time over and a fresh valid Observer frame
+
+  BehaviorParams params_;
+  RedBlobConfig blob_config_;
+  int robot_id_;
+  SplitMix64 rng_;
+
+  BehaviorState state_;
+  BehaviorState resume_state_;
+  Status status_ = Status::kInactive;
+  std::vector<Transition> transitions_;
+  std::vector<double> time_in_state_s_;
+  bool ticked_ = false;
+  double last_tick_s_ = 0.0;
+
+  // This tick's readings.
+  ObserverPoints points_;
+  bool observer_fresh_ = false;
+  BoxMeasure box_;      ///< this tick's D1, D2, Δ (may be invalid)
+  BoxMeasure measure_;  ///< last valid one
+  PixelPoint self_;     ///< our top marker in the Observer image
+  IrReadings ir_;
+  RedBlob blob_;
+  std::uint32_t blob_seq_ = 0;
+  std::vector<PeerStatus> peers_;
+  double cmd_left_mps_ = 0.0;
+  double cmd_right_mps_ = 0.0;
+
+  // The current state's step.
+  Phase phase_ = Phase::kMain;
+  double phase_deadline_s_ = 0.0;
+  double state_deadline_s_ = 0.0;  ///< the state's timeout
+  double entered_s_ = 0.0;
+
+  // Memory across steps.
+  BoxMeasure saved_;  ///< D1, D2 saved before a push
+  double last_push_s_ = 0.0;
+  std::array<int, 3> ir_baseline_{};  ///< front-left, front, front-right
+  std::uint32_t push_end_seq_ = 0;
+  double push_end_s_ = 0.0;
+  int backoff_streak_ = 0;
+  double last_red_s_ = 0.0;
+  double yield_until_s_ = -1.0;
+  int jerk_index_ = 0;
+
+  // SEARCH.
+  PixelPoint leg_start_;
+  double leg_s_ = 0.0;
+  double heading_img_rad_ = 0.0;
+  bool heading_known_ = false;
+  double last_turn_img_rad_ = 0.0;
+  /// Robot CCW rotation per radian of image angle: −1 for an unmirrored overhead view (y down);
+  /// flipped when a turn moves the bearing error the wrong way (turn, check, correct).
+  double ccw_per_image_rad_ = -1.0;
+
+  // GO AROUND BOX.
+  double ga_correct_since_s_ = -1.0;
+  double ga_contact_s_ = 0.0;
 };
 
 }  // namespace coop

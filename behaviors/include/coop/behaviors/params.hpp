@@ -9,31 +9,53 @@ namespace coop {
 /// Every tunable of the thesis's state machine (SPEC section 5). SI units; pixels where the
 /// quantity lives in the Observer's image; IR values on the sensor's 0–1023 scale.
 struct BehaviorParams {
-  double d1d2_threshold_px = 30.0;       ///< Δτ: |D1 − D2| at or below which the box counts as aligned
-  double push_gain_s_per_px = 0.01;      ///< k in T = clamp(k·(D1+D2)/2, T_min, T_max)
-  double push_min_s = 4.0;               ///< T_min
-  double push_max_s = 6.0;               ///< T_max
-  double align_push_s = 2.0;             ///< fixed push time of one ALIGN BOX attempt
-  double min_ir_threshold = 250.0;       ///< I_min: front IR at which APPROACH hands over to REPOSITION
-  double max_ir_threshold = 900.0;       ///< front IR at which the robot is close enough to push
-  double ir_diff_threshold = 80.0;       ///< δ: |IR_FL − IR_FR| small enough to be square to the box
-  double ir_change_threshold = 120.0;    ///< change of the front IR that means the box moved
-  double peer_wait_timeout_s = 15.0;     ///< COOPERATIVE PUSH: wait this long for the peer
-  double reposition_timeout_s = 10.0;    ///< REPOSITION gives up and backs off after this
-  double approach_timeout_s = 30.0;      ///< APPROACH gives up and backs off after this
-  double backoff_distance_m = 0.04;      ///< BACKOFF reverses this far
-  double cruise_speed_mps = 0.08;        ///< APPROACH / SEARCH forward speed
-  double push_speed_mps = 0.06;          ///< pushing speed (ALIGN and COOPERATIVE)
-  double creep_speed_mps = 0.02;         ///< REPOSITION creep speed
-  double turn_speed_mps = 0.04;          ///< wheel speed when turning in place
-  double steer_gain = 0.6;               ///< APPROACH Braitenberg bias, fraction of cruise speed
-  double jerk_pulse_s = 0.3;             ///< length of one JERK wheel pulse
-  int jerk_pulses = 4;                   ///< pulses in one JERK
-  double search_probe_s = 1.0;           ///< SEARCH: heading probe drive time
-  double search_drive_s = 4.0;           ///< SEARCH: forward leg time
-  double go_around_distance_m = 0.12;    ///< GO AROUND BOX: distance kept from the box
-  double observer_max_age_s = 1.0;       ///< Observer points older than this are stale: stop and wait
-  double red_min_fraction = 0.002;       ///< eye: fraction of red pixels that counts as "red seen"
+  double d1d2_threshold_px = 30.0;  ///< Δτ: |D1 − D2| at or below which the box counts as aligned
+  double push_gain_s_per_px = 0.01;  ///< k in T = clamp(k·(D1+D2)/2, T_min, T_max)
+  double push_min_s = 4.0;           ///< T_min
+  double push_max_s = 6.0;           ///< T_max
+  double align_push_s = 2.0;         ///< fixed push time of one ALIGN BOX attempt
+  double min_ir_threshold = 250.0;   ///< I_min: front IR at which APPROACH hands over to REPOSITION
+  double max_ir_threshold = 900.0;   ///< front IR at which the robot is close enough to push
+  double ir_diff_threshold = 80.0;   ///< δ: |IR_FL − IR_FR| small enough to be square to the box
+  double ir_change_threshold = 120.0;  ///< change of the front IR that means the box moved
+  double peer_wait_timeout_s = 15.0;   ///< COOPERATIVE PUSH: wait this long for the peer
+  double reposition_timeout_s = 10.0;  ///< REPOSITION gives up and backs off after this
+  double approach_timeout_s = 30.0;    ///< APPROACH gives up and backs off after this
+  double backoff_distance_m = 0.04;    ///< BACKOFF reverses this far
+  double cruise_speed_mps = 0.08;      ///< APPROACH / SEARCH forward speed
+  double push_speed_mps = 0.06;        ///< pushing speed (ALIGN and COOPERATIVE)
+  double creep_speed_mps = 0.02;       ///< REPOSITION creep speed
+  double turn_speed_mps = 0.04;        ///< wheel speed when turning in place
+  double steer_gain = 0.6;             ///< APPROACH Braitenberg bias, fraction of cruise speed
+  double jerk_pulse_s = 0.3;           ///< length of one JERK wheel pulse
+  int jerk_pulses = 4;                 ///< pulses in one JERK
+  double search_probe_s = 1.0;         ///< SEARCH: heading probe drive time
+  double search_drive_s = 4.0;         ///< SEARCH: forward leg time
+  double go_around_distance_m = 0.06;  ///< GO AROUND BOX: distance kept from the box (IR ≈ 380)
+  double observer_max_age_s = 1.0;     ///< Observer points older than this are stale: stop and wait
+  double red_min_fraction = 0.002;     ///< eye: fraction of red pixels that counts as "red seen"
+
+  // Added by the behaviours work (the thesis leaves these open).
+  double wheel_base_m = 0.1054;          ///< axle length, for timed spins (Khepera IV: 105.4 mm)
+  double red_hue_tolerance_rad = 0.349;  ///< eye: |hue| ≤ this counts as red (20°, as the Observer)
+  double red_min_saturation = 0.47;      ///< eye: HSV saturation 0–1 a red pixel needs
+  double red_min_value = 0.27;           ///< eye: HSV value 0–1 a red pixel needs
+  double eye_centre_band = 0.15;  ///< eye: |blob column| ≤ this (−1 left … +1 right) is "centre"
+  double dark_max_value = 0.08;  ///< eye: mean value 0–1 below which the frame is blind
+  double red_lost_s = 0.5;       ///< APPROACH: red gone this long → SEARCH
+  double search_heading_tolerance_rad = 0.35;  ///< SEARCH: bearing error small enough to drive on
+  double search_min_move_px = 4.0;     ///< SEARCH: displacement needed to trust a heading estimate
+  double wrong_side_margin_px = 10.0;  ///< wrong-side test: goal this far off the box axis, pixels
+  double reposition_pulse_s = 0.15;    ///< REPOSITION: one squaring turn pulse
+  double settle_s = 0.5;         ///< after a push: let the box stop before reading the Observer
+  double observer_wait_s = 5.0;  ///< wait this long for valid Observer points, then give up
+  double align_yield_s = 3.0;    ///< ALIGN: after yielding, leave the peer this long to start
+  double progress_min_px = 2.0;  ///< change of Δ or box distance that counts as progress, pixels
+  int backoff_stuck_count = 3;   ///< BACKOFFs in a row (no docking between) that lead to JERK
+  double go_around_timeout_s = 60.0;  ///< GO AROUND BOX gives up (→ SEARCH) after this
+  double go_around_extra_s =
+      3.0;  ///< GO AROUND BOX: keep following this long once on the right side
+  double go_around_lost_s = 6.0;  ///< GO AROUND BOX: box out of IR range this long → SEARCH
 };
 
 /// One parameter's key, bounds and place in BehaviorParams: one table serves every loader.
@@ -42,8 +64,8 @@ struct BehaviorParamInfo {
   double min_value;
   double max_value;
   bool is_integer;
-  double BehaviorParams::* real_field;  ///< set when !is_integer
-  int BehaviorParams::* int_field;      ///< set when is_integer
+  double BehaviorParams::*real_field;  ///< set when !is_integer
+  int BehaviorParams::*int_field;      ///< set when is_integer
   const char* doc;
 };
 

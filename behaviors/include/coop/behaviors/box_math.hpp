@@ -1,0 +1,61 @@
+// The arithmetic the behaviours do on Observer pixels and IR values. C++14, no platform state.
+#pragma once
+
+#include <cstdint>
+
+#include "coop/behaviors/params.hpp"
+#include "coop/platform/types.hpp"
+
+namespace coop {
+
+/// D1, D2 (goal → marker A, B) and Δ = |D1 − D2|, all in Observer pixels.
+struct BoxMeasure {
+  bool valid = false;  ///< markers and goal all detected in the frame
+  double d1_px = 0.0;
+  double d2_px = 0.0;
+  double delta_px = 0.0;
+  /// Mean of D1 and D2: the box-goal distance the push duration is proportional to.
+  double mean_px() const { return 0.5 * (d1_px + d2_px); }
+};
+
+BoxMeasure measure_box(const ObserverPoints& points);
+
+/// T = clamp(k·(D1 + D2)/2, T_min, T_max), seconds.
+double push_duration_s(const BehaviorParams& params, double d1_px, double d2_px);
+
+/// Midpoint of the two markers (the box centroid in the image). Both markers must be valid.
+PixelPoint box_centroid(const ObserverPoints& points);
+
+/// Our robot's top marker in the Observer's points; invalid if absent.
+PixelPoint find_robot_point(const ObserverPoints& points, int robot_id);
+
+/// Is `robot` between the box and the goal? The robot is on the wrong side when it lies on the
+/// goal's side of the box's long axis (the line through both markers); when the goal is within
+/// `margin_px` of that line (the box points at the goal) the test falls back to "the robot is
+/// nearer the goal than the box centroid is". Needs the markers, the goal and `robot` valid.
+bool robot_on_wrong_side(const ObserverPoints& points, const PixelPoint& robot, double margin_px);
+
+/// Angle of a pixel displacement, radians, atan2(dy, dx) in image axes (x right, y down).
+double image_angle_rad(const PixelPoint& from, const PixelPoint& to);
+
+/// Wraps an angle to (−π, π].
+double wrap_angle_rad(double angle_rad);
+
+/// Front IR value (0–1023) the Khepera IV reads at `distance_m` from white paper: the user
+/// manual's response curve, linearly interpolated, floor reflection beyond 20 cm.
+double ir_value_at_distance(double distance_m);
+
+/// The behaviours' own deterministic generator (splitmix64): same seed, same sequence, on
+/// every compiler and standard library.
+class SplitMix64 {
+ public:
+  explicit SplitMix64(std::uint64_t seed) : state_(seed) {}
+  std::uint64_t next();
+  /// Uniform in [0, 1).
+  double uniform();
+
+ private:
+  std::uint64_t state_;
+};
+
+}  // namespace coop

@@ -1,0 +1,224 @@
+// The docking and pushing states: APPROACH, REPOSITION, READY TO PUSH, ALIGN BOX,
+// COOPERATIVE PUSH, BACKOFF, JERK.
+#include <algorithm>
+#include <cmath>
+#include <cstdlib>
+
+#include "coop/behaviors/controller.hpp"
+
+namespace coop {
+
+void Controller::tick_approach(double now_s) {
+  if (ir_front_max() >= params_.min_ir_threshold) {
+    enter(BehaviorState::kReposition, "IR front >= I_min", now_s);
+    return;
+  }
+  if (now_s >= state_deadline_s_) {
+    enter(BehaviorState::kBackoff, "approach timeout", now_s);
+    return;
+  }
+  if (blob_.seen) {
+    last_red_s_ = now_s;
+    // Braitenberg: red on the left (column < 0) speeds the right wheel up, and vice versa.
+    const double v = params_.cruise_speed_mps;
+    const double bias = params_.steer_gain * v * blob_.column;
+    drive(v + bias, v - bias);
+  } else if (now_s - last_red_s_ >= params_.red_lost_s) {
+    enter(BehaviorState::kSearch, "red lost", now_s);
+  }
+  // Red missing for less than red_lost_s: keep the last command (one bad frame is not a loss).
+}
+
+void Controller::tick_reposition(double now_s) {
+  if (now_s >= state_deadline_s_) {
+    enter(BehaviorState::kBackoff, "reposition timeout", now_s);
+    return;
+  }
+  if (phase_ == Phase::kPulse && now_s < phase_deadline_s_) return;
+  phase_ = Phase::kMain;
+  const int diff = ir_diff();
+  if (std::abs(diff) > params_.ir_diff_threshold) {
+    // The nearer side reads higher: turn towards it to face the box square.
+    const double v = diff > 0 ? params_.turn_speed_mps : -params_.turn_speed_mps;
+    drive(-v, v);
+    phase_ = Phase::kPulse;
+    phase_deadline_s_ = now_s + params_.reposition_pulse_s;
+  } else if (ir_front() > params_.max_ir_threshold) {
+    enter(BehaviorState::kReadyToPush, "IR front > max, FL ~ FR", now_s);
+  } else {
+    drive(params_.creep_speed_mps, params_.creep_speed_mps);
+  }
+}
+
+void Controller::tick_ready(double now_s) {
+  drive(0.0, 0.0);
+  if (!docked()) {
+    enter(BehaviorState::kReposition, "not docked", now_s);
+    return;
+  }
+  if (!box_.valid) {
+    // Never decide on garbage: wait for a frame with both markers and the goal.
+    if (now_s >= state_deadline_s_) enter(BehaviorState::kBackoff, "no Observer points", now_s);
+    return;
+  }
+  if (box_.delta_px <= params_.d1d2_threshold_px) {
+    enter(BehaviorState::kCooperativePush, "delta <= threshold", now_s);
+  } else {
+    enter(BehaviorState::kAlignBox, "delta > threshold", now_s);
+  }
+}
+
+void Controller::tick_align(double now_s) {
+  switch (phase_) {
+    case Phase::kMain:  // decide whose turn it is
+      if (any_peer(Status::kActive) || now_s < yield_until_s_) {
+        status_ = Status::kInactive;
+        save_ir_baseline();
+        phase_ = Phase::kWait;
+        return;
+      }
+      if (!box_.valid) return;
+      status_ = Status::kActive;
+      saved_ = box_;
+      drive(params_.push_speed_mps, params_.push_speed_mps);
+      phase_ = Phase::kPush;
+      phase_deadline_s_ = now_s + params_.align_push_s;
+      return;
+    case Phase::kPush:
+      if (lower_id_peer_active()) {
+        // Both went ACTIVE in the same instant: the lower robot id keeps the turn.
+        drive(0.0, 0.0);
+        status_ = Status::kInactive;
+        save_ir_baseline();
+        phase_ = Phase::kWait;
+        return;
+      }
+      if (now_s < phase_deadline_s_) return;
+      drive(0.0, 0.0);
+      phase_ = Phase::kSettle;
+      push_end_s_ = now_s;
+      push_end_seq_ = points_.seq;
+      return;
+    case Phase::kSettle: {
+      if (!settled(now_s)) {
+        if (now_s >= push_end_s_ + params_.settle_s + params_.observer_wait_s) {
+          status_ = Status::kInactive;
+          enter(BehaviorState::kReadyToPush, "no Observer points after push", now_s);
+        }
+        return;
+      }
+      if (box_.delta_px <= params_.d1d2_threshold_px) {
+        status_ = Status::kInactive;
+        enter(BehaviorState::kReadyToPush, "aligned", now_s);
+      } else if (box_.delta_px < saved_.delta_px - params_.progress_min_px) {
+        saved_ = box_;  // Δ shrank: this end is the right one, push again
+        drive(params_.push_speed_mps, params_.push_speed_mps);
+        phase_ = Phase::kPush;
+        phase_deadline_s_ = now_s + params_.align_push_s;
+      } else {
+        status_ = Status::kInactive;
+        yield_until_s_ = now_s + params_.align_yield_s;
+        enter(BehaviorState::kBackoff, "delta did not shrink: yield", now_s);
+      }
+      return;
+    }
+    case Phase::kWait:
+      drive(0.0, 0.0);
+      status_ = Status::kInactive;
+      if (box_moved()) {
+        enter(BehaviorState::kReposition, "IR changed: box moved", now_s);
+      } else if (!any_peer(Status::kActive) && now_s >= yield_until_s_) {
+        enter(BehaviorState::kReadyToPush, "peer not active", now_s);
+      }
+      return;
+    default:
+      phase_ = Phase::kMain;
+      return;
+  }
+}
+
+void Controller::tick_cooperative(double now_s) {
+  switch (phase_) {
+    case Phase::kWait:
+      drive(0.0, 0.0);
+      status_ = Status::kWaiting;
+      // Start check first: a peer that started a tick earlier moves the box a little.
+      if (all_peers(Status::kWaiting) && box_.valid) {
+        saved_ = box_;
+        last_push_s_ = push_duration_s(params_, box_.d1_px, box_.d2_px);
+        drive(params_.push_speed_mps, params_.push_speed_mps);
+        phase_ = Phase::kPush;
+        phase_deadline_s_ = now_s + last_push_s_;
+      } else if (box_moved()) {
+        status_ = Status::kInactive;
+        enter(BehaviorState::kBackoff, "box moved while waiting", now_s);
+      } else if (now_s >= state_deadline_s_) {
+        status_ = Status::kInactive;
+        enter(BehaviorState::kBackoff, "peer wait timeout", now_s);
+      }
+      return;
+    case Phase::kPush:
+      // Keep publishing WAITING so a peer that is a tick late still sees us ready.
+      status_ = Status::kWaiting;
+      if (now_s < phase_deadline_s_) return;
+      drive(0.0, 0.0);
+      status_ = Status::kInactive;
+      phase_ = Phase::kSettle;
+      push_end_s_ = now_s;
+      push_end_seq_ = points_.seq;
+      return;
+    case Phase::kSettle:
+      status_ = Status::kInactive;
+      if (!settled(now_s)) {
+        if (now_s >= push_end_s_ + params_.settle_s + params_.observer_wait_s) {
+          enter(BehaviorState::kReadyToPush, "no Observer points after push", now_s);
+        }
+        return;
+      }
+      if (box_.delta_px <= params_.d1d2_threshold_px &&
+          box_.mean_px() < saved_.mean_px() - params_.progress_min_px) {
+        // Still aligned and closer: wait for the peer again and push again.
+        status_ = Status::kWaiting;
+        phase_ = Phase::kWait;
+        state_deadline_s_ = now_s + params_.peer_wait_timeout_s;
+        save_ir_baseline();
+      } else {
+        enter(BehaviorState::kReadyToPush,
+              box_.delta_px > params_.d1d2_threshold_px ? "delta above threshold after push"
+                                                        : "no progress after push",
+              now_s);
+      }
+      return;
+    default:
+      phase_ = Phase::kWait;
+      return;
+  }
+}
+
+void Controller::tick_backoff(double now_s) {
+  if (now_s < phase_deadline_s_) return;
+  drive(0.0, 0.0);
+  if (backoff_streak_ >= params_.backoff_stuck_count) {
+    backoff_streak_ = 0;
+    enter(BehaviorState::kJerk, "stuck: backoffs in a row", now_s);
+  } else if (blob_.seen) {
+    enter(BehaviorState::kApproach, "backed off, red seen", now_s);
+  } else {
+    enter(BehaviorState::kSearch, "backed off, no red", now_s);
+  }
+}
+
+void Controller::tick_jerk(double now_s) {
+  if (now_s < phase_deadline_s_) return;
+  ++jerk_index_;
+  if (jerk_index_ >= params_.jerk_pulses) {
+    enter(BehaviorState::kBackoff, "jerk done", now_s);
+    return;
+  }
+  // Alternate: even pulses turn left, odd pulses turn right.
+  const double v = jerk_index_ % 2 == 0 ? params_.turn_speed_mps : -params_.turn_speed_mps;
+  drive(-v, v);
+  phase_deadline_s_ = now_s + params_.jerk_pulse_s;
+}
+
+}  // namespace coop
