@@ -1,2 +1,12 @@
-# The Observer: colour blobs → raw pixel points on an overwrite board; calibration; metrics.
-# (Owned by the Observer work; replace freely.)
+# The Observer: colour blobs → raw pixel points on an overwrite board; checkerboard calibration
+# and the floor mapper; the thesis's trial metrics. Free of Box2D and OSMesa: it runs on a real
+# webcam as well as on rendered frames.
+find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs videoio calib3d)
+
+file(GLOB observer_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
+add_library(coop_observer STATIC ${observer_sources})
+add_library(coop::observer ALIAS coop_observer)
+target_include_directories(coop_observer PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+# ObserverConfig lives in the (header-only) scenario contract.
+target_link_libraries(coop_observer PUBLIC coop::platform coop::sim_headers ${OpenCV_LIBS}
+                                    PRIVATE coop::options)

@@ -1,0 +1,94 @@
+// The Observer's colour-blob pipeline: one BGR frame → raw pixel points. No tracking, no
+// prediction: whatever is not seen in this frame is invalid.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <utility>
+#include <vector>
+
+#include <opencv2/core.hpp>
+
+#include "coop/platform/types.hpp"
+#include "coop/sim/scenario.hpp"
+
+namespace coop::observer {
+
+/// One detected colour blob, image pixels (x right, y down).
+struct Blob {
+  bool valid = false;       ///< seen in this frame
+  cv::Point2d centroid_px;  ///< sub-pixel centroid from the contour's moments
+  double area_px = 0.0;     ///< contour area (pixels²), summed over merged fragments
+  cv::Rect bbox;            ///< bounding box of the blob (and its merged fragments)
+};
+
+/// Everything one frame gave: the published points plus what a metrics or debug pass wants.
+struct Detections {
+  std::uint32_t seq = 0;  ///< frame sequence number
+  double stamp_s = 0.0;   ///< capture time, seconds
+  Blob marker_a;          ///< the red marker with the smaller x (ties: smaller y); if
+                          ///< only one red blob is seen, it is A and B is invalid
+  Blob marker_b;          ///< the other red marker
+  Blob goal;              ///< the largest green blob
+  std::vector<std::pair<int, Blob>> robots;  ///< per configured robot id, in config order
+  int red_candidates = 0;                    ///< red blobs above the minimum area (after merging)
+
+  /// The raw points the board publishes.
+  ObserverPoints points() const;
+};
+
+/// Tuning that is not in the scenario's `observer:` section.
+struct DetectorOptions {
+  /// Red fragments closer than this fraction of the larger one's size (sqrt of its area) are
+  /// one marker: a robot standing across a marker splits it, and the two halves must not
+  /// become "the two markers". The box's markers are ~6 marker sizes apart.
+  double merge_gap_frac = 0.5;
+  /// Find candidate blobs on every second pixel of every second row, then measure each one at
+  /// full resolution in its own window. Same result for blobs of more than a few pixels at a
+  /// quarter of the cost; a blob no sample hits (under ~2 px across) is missed.
+  bool coarse_to_fine = true;
+};
+
+/// Finds markers, goal and robots in BGR frames. Keeps scratch buffers: one per thread.
+class Detector {
+ public:
+  /// Throws std::invalid_argument if a threshold is outside OpenCV's HSV scale.
+  explicit Detector(sim::ObserverConfig config, DetectorOptions options = {});
+
+  /// Detects in an 8-bit 3-channel BGR frame (throws std::invalid_argument otherwise).
+  Detections detect(const cv::Mat& bgr, std::uint32_t seq = 0, double stamp_s = 0.0);
+
+  const sim::ObserverConfig& config() const { return config_; }
+
+ private:
+  /// Up to 8 colour classes tested in one pass: bit k of h[H] & s[S] & v[V] = class k.
+  struct ClassGroup {
+    std::array<std::uint8_t, 256> h{}, s{}, v{};
+  };
+  struct Fragment {
+    double m00, m10, m01;
+    cv::Rect bbox;
+  };
+
+  void classify(const cv::Mat& hsv, int group, cv::Mat& bits) const;
+  void add_fragments(const cv::Mat& mask, cv::Point offset, std::vector<Fragment>& out);
+  std::vector<Fragment> fragments_of(const cv::Mat& bgr, int cls);
+  std::vector<Blob> merge(std::vector<Fragment> frags) const;
+
+  sim::ObserverConfig config_;
+  DetectorOptions options_;
+  std::vector<ClassGroup> groups_;  ///< class k lives in group k / 8, bit k % 8
+  bool coarse_ = false;             ///< this frame was classified at half resolution
+  cv::Mat small_, hsv_, mask_, roi_hsv_, roi_bits_;
+  std::vector<cv::Mat> bits_;  ///< per group, for the current frame
+  std::vector<std::vector<cv::Point>> contours_;
+};
+
+/// Pixel mask of an HSV range (hue wraps around 0 when h_min > h_max): cv::inRange semantics.
+void hsv_mask(const cv::Mat& hsv, const sim::HsvRange& range, cv::Mat& mask, cv::Mat& scratch);
+
+/// Draws the detections on a copy of the frame: markers A/B, goal, robots, the goal–marker
+/// lines D1 and D2 and the text D1, D2, delta = |D1 - D2| in pixels.
+cv::Mat draw_overlay(const cv::Mat& bgr, const Detections& detections);
+
+}  // namespace coop::observer

@@ -1,0 +1,251 @@
+#include "coop/observer/detector.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+#include <opencv2/imgproc.hpp>
+
+namespace coop::observer {
+namespace {
+
+PixelPoint to_pixel_point(const Blob& blob) {
+  PixelPoint p;
+  p.valid = blob.valid;
+  if (blob.valid) {
+    p.x_px = blob.centroid_px.x;
+    p.y_px = blob.centroid_px.y;
+  }
+  return p;
+}
+
+void check_range(const sim::HsvRange& r, const std::string& name) {
+  auto bad = [&](const std::string& what) {
+    throw std::invalid_argument("observer: colour range '" + name + "': " + what);
+  };
+  if (r.h_min < 0 || r.h_min > 180 || r.h_max < 0 || r.h_max > 180) bad("hue outside 0-180");
+  if (r.s_min < 0 || r.s_max > 255 || r.s_min > r.s_max)
+    bad("saturation not 0 <= min <= max <= 255");
+  if (r.v_min < 0 || r.v_max > 255 || r.v_min > r.v_max) bad("value not 0 <= min <= max <= 255");
+}
+
+/// Distance between two boxes' nearest edges (0 if they overlap), pixels.
+double box_gap(const cv::Rect& a, const cv::Rect& b) {
+  const double gx = std::max({0, a.x - (b.x + b.width), b.x - (a.x + a.width)});
+  const double gy = std::max({0, a.y - (b.y + b.height), b.y - (a.y + a.height)});
+  return std::hypot(gx, gy);
+}
+
+bool in_hue(const sim::HsvRange& r, int h) {
+  return r.h_min <= r.h_max ? (h >= r.h_min && h <= r.h_max) : (h >= r.h_min || h <= r.h_max);
+}
+
+/// Full-resolution window around a blob found on the half-resolution grid: the blob's pixels lie
+/// within one pixel of its samples' box; the margin also catches fragments between samples.
+cv::Rect fine_window(const cv::Rect& coarse, const cv::Size& full) {
+  constexpr int kPad = 4;
+  const cv::Rect r(coarse.x * 2 - kPad, coarse.y * 2 - kPad, coarse.width * 2 + 2 * kPad,
+                   coarse.height * 2 + 2 * kPad);
+  return r & cv::Rect(cv::Point(0, 0), full);
+}
+
+/// Unites overlapping windows so no pixel is measured twice.
+void unite_overlapping(std::vector<cv::Rect>& rects) {
+  bool changed = true;
+  while (changed) {
+    changed = false;
+    for (std::size_t i = 0; i < rects.size() && !changed; ++i) {
+      for (std::size_t j = i + 1; j < rects.size(); ++j) {
+        if ((rects[i] & rects[j]).area() > 0) {
+          rects[i] |= rects[j];
+          rects.erase(rects.begin() + static_cast<std::ptrdiff_t>(j));
+          changed = true;
+          break;
+        }
+      }
+    }
+  }
+}
+
+}  // namespace
+
+ObserverPoints Detections::points() const {
+  ObserverPoints out;
+  out.marker_a = to_pixel_point(marker_a);
+  out.marker_b = to_pixel_point(marker_b);
+  out.goal = to_pixel_point(goal);
+  out.robots.reserve(robots.size());
+  for (const auto& [id, blob] : robots) out.robots.push_back(RobotPoint{id, to_pixel_point(blob)});
+  out.seq = seq;
+  out.stamp_s = stamp_s;
+  return out;
+}
+
+void hsv_mask(const cv::Mat& hsv, const sim::HsvRange& r, cv::Mat& mask, cv::Mat& scratch) {
+  if (r.h_min <= r.h_max) {
+    cv::inRange(hsv, cv::Scalar(r.h_min, r.s_min, r.v_min), cv::Scalar(r.h_max, r.s_max, r.v_max),
+                mask);
+    return;
+  }
+  // Red straddles hue 0: [h_min, 180] ∪ [0, h_max].
+  cv::inRange(hsv, cv::Scalar(r.h_min, r.s_min, r.v_min), cv::Scalar(180, r.s_max, r.v_max), mask);
+  cv::inRange(hsv, cv::Scalar(0, r.s_min, r.v_min), cv::Scalar(r.h_max, r.s_max, r.v_max), scratch);
+  cv::bitwise_or(mask, scratch, mask);
+}
+
+Detector::Detector(sim::ObserverConfig config, DetectorOptions options)
+    : config_(std::move(config)), options_(options) {
+  check_range(config_.red, "red");
+  check_range(config_.green, "green");
+  for (const auto& [id, range] : config_.robot_colours)
+    check_range(range, "robot " + std::to_string(id));
+  if (!(config_.min_blob_area_px >= 0.0))
+    throw std::invalid_argument("observer: min_blob_area_px must be >= 0");
+
+  std::vector<sim::HsvRange> classes = {config_.red, config_.green};
+  for (const auto& rc : config_.robot_colours) classes.push_back(rc.second);
+  groups_.resize((classes.size() + 7) / 8);
+  for (std::size_t k = 0; k < classes.size(); ++k) {
+    ClassGroup& g = groups_[k / 8];
+    const auto bit = static_cast<std::uint8_t>(1u << (k % 8));
+    const sim::HsvRange& r = classes[k];
+    for (int i = 0; i < 256; ++i) {
+      if (in_hue(r, i)) g.h[i] |= bit;
+      if (i >= r.s_min && i <= r.s_max) g.s[i] |= bit;
+      if (i >= r.v_min && i <= r.v_max) g.v[i] |= bit;
+    }
+  }
+  bits_.resize(groups_.size());
+}
+
+void Detector::classify(const cv::Mat& hsv, int group, cv::Mat& bits) const {
+  const ClassGroup& g = groups_[static_cast<std::size_t>(group)];
+  bits.create(hsv.size(), CV_8UC1);
+  for (int y = 0; y < hsv.rows; ++y) {
+    const std::uint8_t* p = hsv.ptr<std::uint8_t>(y);
+    std::uint8_t* out = bits.ptr<std::uint8_t>(y);
+    for (int x = 0; x < hsv.cols; ++x, p += 3) out[x] = g.h[p[0]] & g.s[p[1]] & g.v[p[2]];
+  }
+}
+
+void Detector::add_fragments(const cv::Mat& mask, cv::Point offset, std::vector<Fragment>& out) {
+  contours_.clear();
+  cv::findContours(mask, contours_, cv::RETR_EXTERNAL, cv::CHAIN_APPROX_SIMPLE, offset);
+  // A split marker's pieces are kept down to a quarter of the minimum area, for merging.
+  const double min_frag = 0.25 * config_.min_blob_area_px;
+  for (const auto& c : contours_) {
+    const cv::Moments m = cv::moments(c);
+    const double area = std::abs(m.m00);
+    if (area <= 0.0 || area < min_frag) continue;
+    const double sign = m.m00 < 0 ? -1.0 : 1.0;
+    out.push_back(Fragment{area, sign * m.m10, sign * m.m01, cv::boundingRect(c)});
+  }
+}
+
+std::vector<Detector::Fragment> Detector::fragments_of(const cv::Mat& bgr, int cls) {
+  const int group = cls / 8;
+  const cv::Scalar bit(1 << (cls % 8));
+  std::vector<Fragment> frags;
+  cv::bitwise_and(bits_[static_cast<std::size_t>(group)], bit, mask_);
+  if (!coarse_) {
+    add_fragments(mask_, cv::Point(0, 0), frags);
+    return frags;
+  }
+  contours_.clear();
+  cv::findContours(mask_, contours_, cv::RETR_EXTERNAL, cv::CHAIN_APPROX_SIMPLE);
+  std::vector<cv::Rect> windows;
+  for (const auto& c : contours_) {
+    const cv::Rect r = cv::boundingRect(c);
+    if (r.area() < 2) continue;  // one sample: under ~4 px², far below any fragment kept
+    windows.push_back(fine_window(r, bgr.size()));
+  }
+  unite_overlapping(windows);
+  for (const cv::Rect& w : windows) {
+    cv::cvtColor(bgr(w), roi_hsv_, cv::COLOR_BGR2HSV);
+    classify(roi_hsv_, group, roi_bits_);
+    cv::bitwise_and(roi_bits_, bit, roi_bits_);
+    add_fragments(roi_bits_, w.tl(), frags);
+  }
+  return frags;
+}
+
+std::vector<Blob> Detector::merge(std::vector<Fragment> frags) const {
+  std::sort(frags.begin(), frags.end(),
+            [](const Fragment& a, const Fragment& b) { return a.m00 > b.m00; });
+  // Greedy, largest first: each fragment joins the first blob whose box is near enough
+  // relative to that blob's largest (first) fragment.
+  struct Merged {
+    Fragment sum;
+    double largest;
+  };
+  std::vector<Merged> merged;
+  for (const Fragment& f : frags) {
+    Merged* home = nullptr;
+    for (Merged& m : merged) {
+      if (box_gap(m.sum.bbox, f.bbox) <= options_.merge_gap_frac * std::sqrt(m.largest)) {
+        home = &m;
+        break;
+      }
+    }
+    if (home == nullptr) {
+      merged.push_back(Merged{f, f.m00});
+      continue;
+    }
+    home->sum.m00 += f.m00;
+    home->sum.m10 += f.m10;
+    home->sum.m01 += f.m01;
+    home->sum.bbox |= f.bbox;
+  }
+  std::vector<Blob> out;
+  for (const Merged& m : merged) {
+    if (m.sum.m00 < config_.min_blob_area_px) continue;
+    out.push_back(Blob{true, cv::Point2d(m.sum.m10 / m.sum.m00, m.sum.m01 / m.sum.m00), m.sum.m00,
+                       m.sum.bbox});
+  }
+  std::sort(out.begin(), out.end(),
+            [](const Blob& a, const Blob& b) { return a.area_px > b.area_px; });
+  return out;
+}
+
+Detections Detector::detect(const cv::Mat& bgr, std::uint32_t seq, double stamp_s) {
+  if (bgr.empty() || bgr.type() != CV_8UC3)
+    throw std::invalid_argument("observer: detect() needs a non-empty 8-bit BGR image");
+  coarse_ = options_.coarse_to_fine && bgr.cols >= 32 && bgr.rows >= 32;
+  if (coarse_) {
+    cv::resize(bgr, small_, cv::Size(), 0.5, 0.5, cv::INTER_NEAREST);  // every 2nd pixel
+    cv::cvtColor(small_, hsv_, cv::COLOR_BGR2HSV);
+  } else {
+    cv::cvtColor(bgr, hsv_, cv::COLOR_BGR2HSV);
+  }
+  for (std::size_t g = 0; g < groups_.size(); ++g) classify(hsv_, static_cast<int>(g), bits_[g]);
+
+  Detections d;
+  d.seq = seq;
+  d.stamp_s = stamp_s;
+
+  std::vector<Blob> red = merge(fragments_of(bgr, 0));
+  d.red_candidates = static_cast<int>(red.size());
+  if (red.size() >= 2) {
+    Blob a = red[0], b = red[1];
+    const bool swap = b.centroid_px.x < a.centroid_px.x ||
+                      (b.centroid_px.x == a.centroid_px.x && b.centroid_px.y < a.centroid_px.y);
+    if (swap) std::swap(a, b);
+    d.marker_a = a;
+    d.marker_b = b;
+  } else if (red.size() == 1) {
+    d.marker_a = red[0];
+  }
+
+  std::vector<Blob> green = merge(fragments_of(bgr, 1));
+  if (!green.empty()) d.goal = green[0];
+
+  d.robots.reserve(config_.robot_colours.size());
+  for (std::size_t i = 0; i < config_.robot_colours.size(); ++i) {
+    std::vector<Blob> blobs = merge(fragments_of(bgr, static_cast<int>(i) + 2));
+    d.robots.emplace_back(config_.robot_colours[i].first, blobs.empty() ? Blob{} : blobs[0]);
+  }
+  return d;
+}
+
+}  // namespace coop::observer
