@@ -1,0 +1,33 @@
+// Control and inspection of the libkhepera test double (tests only). C++14.
+#pragma once
+
+#include <array>
+#include <string>
+#include <vector>
+
+namespace fake_khepera {
+
+/// What the next calls return, and what the robot "senses". Reset by reset().
+struct Script {
+  int init_result = 0;                 ///< kh4_init
+  bool open_fails = false;             ///< knet_open returns NULL
+  std::array<unsigned char, 24> ir{};  ///< the 24 bytes kh4_proximity_ir writes
+  int camera_init_result = 0;          ///< kb_camera_init: 0 ok, 1–3 adjusted, < 0 error
+  unsigned camera_width = 192;         ///< size it reports back when it adjusts (1–3)
+  unsigned camera_height = 144;
+  std::array<unsigned char, 12> battery{};  ///< the bytes kh4_battery_status writes
+  int frame_sleep_us = 2000;                ///< kb_frameRead "exposure" time
+};
+
+/// Forget every call and restore the default script.
+void reset();
+/// The script (edit before the code under test runs).
+Script& script();
+/// Every call so far, formatted "name(arg,arg)", in order. Camera frame reads are counted, not
+/// logged (they come from a thread at frame rate).
+std::vector<std::string> calls();
+/// Calls whose name starts with `prefix`.
+std::vector<std::string> calls_starting(const std::string& prefix);
+int frames_read();
+
+}  // namespace fake_khepera
