@@ -1,0 +1,12 @@
+# Trial records, summaries and plots (no simulator needed: `coop summarize` and tests use it alone).
+find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs)
+add_library(coop_results STATIC src/record.cpp src/stats.cpp src/summary.cpp src/plots.cpp)
+add_library(coop::results ALIAS coop_results)
+target_include_directories(coop_results PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(coop_results PUBLIC coop::sim_headers coop::behaviors ${OpenCV_LIBS}
+                      PRIVATE yaml-cpp coop::options)
+
+# The closed loop of one trial: placement, stepping, ticking, rendering, Observer, stop conditions.
+add_library(coop_trial STATIC src/placement.cpp)
+add_library(coop::trial ALIAS coop_trial)
+target_link_libraries(coop_trial PUBLIC coop::results coop::sim_headers PRIVATE coop::options)

@@ -1,0 +1,36 @@
+// The batch's pictures, drawn with OpenCV only: traced box-centroid paths over the arena
+// (thesis Figs 30/32), robot paths (Fig 34), final-distance histogram (Fig 31).
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include <opencv2/core.hpp>
+
+#include "coop/trial/record.hpp"
+
+namespace coop::trial {
+
+/// One trial's record with its trace (the trace may be empty if it could not be read).
+struct PlotTrial {
+  TrialRecord record;
+  TrialTrace trace;
+};
+
+/// Ground-truth box-centroid paths of all trials over the arena (floor metres), start dots,
+/// goals drawn as green squares, start box outlines.
+cv::Mat plot_box_paths(const std::vector<PlotTrial>& trials, const std::string& title);
+
+/// Robot paths of all trials (start dot, end cross) with the box's start outline and the goal.
+cv::Mat plot_robot_paths(const std::vector<PlotTrial>& trials, const std::string& title);
+
+/// A histogram of `values` with `bins` equal bins over [min, max] of the finite values.
+cv::Mat plot_histogram(const std::vector<double>& values, int bins, const std::string& title,
+                       const std::string& x_label);
+
+/// Draws every plot for each scenario into `plots_dir` (created if missing); returns the paths.
+/// Robot paths are drawn for scenarios whose robots are not docked at the start (Exp E style).
+std::vector<std::string> write_plots(const std::vector<PlotTrial>& trials,
+                                     const std::string& plots_dir);
+
+}  // namespace coop::trial

@@ -1,0 +1,101 @@
+// What one trial leaves behind: a record (outcome, metrics, behaviour statistics) and a trace
+// (per Observer frame: the detections and the ground truth), with their file formats.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <iosfwd>
+#include <limits>
+#include <string>
+#include <vector>
+
+#include "coop/behaviors/controller.hpp"
+#include "coop/platform/types.hpp"
+#include "coop/sim/scenario.hpp"
+
+namespace coop::trial {
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+/// The thesis's five metrics (SPEC section 7). NaN = not available (e.g. markers never seen).
+struct MetricSet {
+  double completion_time_s = kNaN;
+  double path_efficiency = kNaN;           ///< D_optimal / D_actual, 0–1
+  double angular_displacement_deg = kNaN;  ///< start against end
+  double cumulative_ad_deg = kNaN;         ///< sum over consecutive samples
+  double final_distance_mm = kNaN;         ///< box centroid to goal at the end, floor mm
+};
+
+enum class Outcome { kSuccess, kTimeout, kError };
+const char* to_string(Outcome outcome);
+/// "success" / "timeout" / "error"; anything else → kError.
+Outcome outcome_from_string(const std::string& text);
+
+struct TrialRecord {
+  std::string scenario;  ///< experiment name (file stem if the scenario has none)
+  std::string scenario_file;
+  int trial = 0;
+  std::uint64_t seed = 0;  ///< the trial seed (base seed + trial index)
+  Outcome outcome = Outcome::kError;
+  std::string stop_reason;   ///< which stop condition ended it, or the error message
+  double sim_time_s = 0.0;   ///< simulated time at the end
+  double wall_time_s = 0.0;  ///< host time the trial took
+  MetricSet observer;        ///< from the Observer's pixels (final distance via FloorMapper)
+  MetricSet truth;           ///< from the physics' ground truth, metres → mm
+  /// Share of robot-time spent in each behaviour (all robots pooled), indexed by BehaviorState.
+  std::array<double, kBehaviorStateCount> time_share{};
+  /// Transitions into each behaviour (all robots), indexed by BehaviorState.
+  std::array<int, kBehaviorStateCount> transitions_into{};
+  int transitions_total = 0;
+  int observer_frames = 0;             ///< frames run through the pipeline
+  double observer_valid_fraction = 0;  ///< of those, frames with both markers and the goal
+  int placement_attempts = 0;
+  sim::Pose2 start_box, start_goal;  ///< the drawn placement
+  /// Sizes for drawing the plots without the scenario file: arena (width, length), box
+  /// (length, width), goal footprint (x, y), metres.
+  sim::Vec2 arena_size, box_size, goal_size;
+};
+
+/// One Observer frame: what it published and what was true at capture.
+struct TraceSample {
+  double time_s = 0.0;
+  PixelPoint marker_a, marker_b, goal;  ///< Observer pixels
+  sim::Pose2 box;                       ///< ground truth
+  std::array<sim::Vec2, 2> markers{};   ///< ground-truth marker centres on the floor plane, metres
+  sim::Vec2 goal_truth;
+  std::vector<sim::Pose2> robots;
+};
+
+struct TrialTrace {
+  std::vector<TraceSample> samples;
+};
+
+/// One robot's transition, for the transitions file.
+struct RobotTransition {
+  int robot_id = 0;
+  Transition transition;
+};
+
+// --- Files. Numbers are written with round-trip precision; NaN is JSON null / empty CSV. ---
+
+/// One record as one line of JSON (no trailing newline).
+std::string record_to_json(const TrialRecord& record);
+/// Parses a line written by record_to_json; throws std::runtime_error naming `where` on error.
+TrialRecord record_from_json(const std::string& line, const std::string& where);
+/// Reads every record of a JSON-lines file (blank lines skipped).
+std::vector<TrialRecord> read_records_jsonl(const std::string& path);
+
+std::string records_csv_header();
+std::string record_to_csv(const TrialRecord& record);
+
+void write_trace_csv(const TrialTrace& trace, const std::string& path);
+/// Reads a trace file written by write_trace_csv; throws std::runtime_error on a bad file.
+TrialTrace read_trace_csv(const std::string& path);
+
+void write_transitions_csv(const std::vector<RobotTransition>& transitions,
+                           const std::string& path);
+
+/// A name usable as a file name: letters, digits, '-', '_', '.'; others become '_'.
+std::string safe_file_name(const std::string& text);
+
+}  // namespace coop::trial

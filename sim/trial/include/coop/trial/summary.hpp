@@ -1,0 +1,51 @@
+// The batch summary: mean and SD of the thesis's metrics per scenario (Table I/II layout),
+// success rate, behaviour time shares; as Markdown and CSV.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "coop/trial/record.hpp"
+
+namespace coop::trial {
+
+/// Mean and sample SD (n − 1) of the finite values; n counts them. NaN when n == 0 (SD: n < 2).
+struct Stat {
+  int n = 0;
+  double mean = kNaN;
+  double sd = kNaN;
+};
+
+struct MetricStats {
+  Stat completion_time_s, angular_displacement_deg, cumulative_ad_deg, final_distance_mm,
+      path_efficiency;
+};
+
+struct ScenarioSummary {
+  std::string scenario;
+  std::string scenario_file;
+  int trials = 0;
+  int successes = 0;
+  int timeouts = 0;
+  int errors = 0;
+  /// Over successful trials (the thesis reports completed trials).
+  MetricStats observer, truth;
+  /// Mean share of robot-time per behaviour over all non-error trials, indexed by BehaviorState.
+  std::array<double, kBehaviorStateCount> time_share{};
+  double transitions_mean = kNaN;
+  double wall_time_mean_s = kNaN;
+  double sim_time_mean_s = kNaN;
+};
+
+/// Groups records by scenario (in order of first appearance) and summarises each.
+std::vector<ScenarioSummary> summarise(const std::vector<TrialRecord>& records);
+
+/// The Markdown summary (thesis layout: rows "mean" and "SD" per experiment; columns
+/// completion time, AD, CAD, final distance, PE), with the ground-truth table and time shares.
+std::string summary_markdown(const std::vector<ScenarioSummary>& summaries,
+                             const std::string& title);
+
+/// One row per scenario, source (observer | truth) and metric: mean, sd, n; plus success rate.
+std::string summary_csv(const std::vector<ScenarioSummary>& summaries);
+
+}  // namespace coop::trial

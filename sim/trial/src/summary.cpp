@@ -1,0 +1,172 @@
+#include "coop/trial/summary.hpp"
+
+#include <cmath>
+#include <cstdio>
+#include <functional>
+#include <map>
+#include <sstream>
+
+#include "coop/trial/stats.hpp"
+
+namespace coop::trial {
+namespace {
+
+using Field = double MetricSet::*;
+
+struct Column {
+  const char* header;
+  const char* key;
+  Field field;
+  Stat MetricStats::*stat;
+  int decimals;
+};
+
+const Column kColumns[] = {
+    {"completion time (s)", "completion_time_s", &MetricSet::completion_time_s,
+     &MetricStats::completion_time_s, 2},
+    {"angular displacement (deg)", "angular_displacement_deg", &MetricSet::angular_displacement_deg,
+     &MetricStats::angular_displacement_deg, 2},
+    {"cumulative AD (deg)", "cumulative_ad_deg", &MetricSet::cumulative_ad_deg,
+     &MetricStats::cumulative_ad_deg, 2},
+    {"final distance from goal (mm)", "final_distance_mm", &MetricSet::final_distance_mm,
+     &MetricStats::final_distance_mm, 2},
+    {"PE", "path_efficiency", &MetricSet::path_efficiency, &MetricStats::path_efficiency, 4},
+};
+
+MetricStats stats_of(const std::vector<const TrialRecord*>& recs, MetricSet TrialRecord::*source) {
+  MetricStats out;
+  for (const Column& c : kColumns) {
+    std::vector<double> values;
+    for (const TrialRecord* r : recs) values.push_back((r->*source).*(c.field));
+    out.*(c.stat) = stat_of(values);
+  }
+  return out;
+}
+
+std::string fmt(double v, int decimals) {
+  if (!std::isfinite(v)) return "–";
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.*f", decimals, v);
+  return buf;
+}
+
+void metric_table(std::ostringstream& o, const std::vector<ScenarioSummary>& sums,
+                  MetricStats ScenarioSummary::*src) {
+  o << "| |";
+  for (const Column& c : kColumns) o << ' ' << c.header << " |";
+  o << "\n|---|";
+  for (std::size_t i = 0; i < std::size(kColumns); ++i) o << "---|";
+  o << '\n';
+  for (const ScenarioSummary& s : sums) {
+    const MetricStats& m = s.*src;
+    o << "| " << s.scenario << " mean (" << (m.completion_time_s.n) << " trials) |";
+    for (const Column& c : kColumns) o << ' ' << fmt((m.*(c.stat)).mean, c.decimals) << " |";
+    o << "\n| " << s.scenario << " SD |";
+    for (const Column& c : kColumns) o << ' ' << fmt((m.*(c.stat)).sd, c.decimals) << " |";
+    o << '\n';
+  }
+}
+
+}  // namespace
+
+std::vector<ScenarioSummary> summarise(const std::vector<TrialRecord>& records) {
+  std::vector<std::string> order;
+  std::map<std::string, std::vector<const TrialRecord*>> groups;
+  for (const TrialRecord& r : records) {
+    if (!groups.count(r.scenario)) order.push_back(r.scenario);
+    groups[r.scenario].push_back(&r);
+  }
+  std::vector<ScenarioSummary> out;
+  for (const std::string& name : order) {
+    const std::vector<const TrialRecord*>& all = groups[name];
+    ScenarioSummary s;
+    s.scenario = name;
+    s.scenario_file = all.front()->scenario_file;
+    s.trials = static_cast<int>(all.size());
+    std::vector<const TrialRecord*> ok, ran;
+    std::vector<double> transitions, wall, simt;
+    for (const TrialRecord* r : all) {
+      if (r->outcome == Outcome::kSuccess) ++s.successes, ok.push_back(r);
+      if (r->outcome == Outcome::kTimeout) ++s.timeouts;
+      if (r->outcome == Outcome::kError) ++s.errors;
+      if (r->outcome != Outcome::kError) {
+        ran.push_back(r);
+        transitions.push_back(r->transitions_total);
+        wall.push_back(r->wall_time_s);
+        simt.push_back(r->sim_time_s);
+      }
+    }
+    s.observer = stats_of(ok, &TrialRecord::observer);
+    s.truth = stats_of(ok, &TrialRecord::truth);
+    for (int i = 0; i < kBehaviorStateCount; ++i) {
+      std::vector<double> shares;
+      for (const TrialRecord* r : ran) shares.push_back(r->time_share[static_cast<std::size_t>(i)]);
+      const Stat st = stat_of(shares);
+      s.time_share[static_cast<std::size_t>(i)] = st.n ? st.mean : 0.0;
+    }
+    s.transitions_mean = stat_of(transitions).mean;
+    s.wall_time_mean_s = stat_of(wall).mean;
+    s.sim_time_mean_s = stat_of(simt).mean;
+    out.push_back(s);
+  }
+  return out;
+}
+
+std::string summary_markdown(const std::vector<ScenarioSummary>& sums, const std::string& title) {
+  std::ostringstream o;
+  o << "# " << title << "\n\n";
+  o << "Metrics over the successful trials, from the Observer's frames (PE and angles in image "
+       "pixels, "
+       "final distance via the floor calibration), in the layout of the thesis's Tables I and "
+       "II.\n\n";
+  metric_table(o, sums, &ScenarioSummary::observer);
+  o << "\n## Success\n\n| scenario | trials | success | timeout | error | success rate | mean sim "
+       "time (s) | "
+       "mean wall time (s) |\n|---|---|---|---|---|---|---|---|\n";
+  for (const ScenarioSummary& s : sums)
+    o << "| " << s.scenario << " | " << s.trials << " | " << s.successes << " | " << s.timeouts
+      << " | " << s.errors << " | " << fmt(s.trials ? 100.0 * s.successes / s.trials : kNaN, 1)
+      << " % | " << fmt(s.sim_time_mean_s, 1) << " | " << fmt(s.wall_time_mean_s, 2) << " |\n";
+  o << "\n## Ground truth\n\nThe same metrics from the physics (box pose, marker centres on the "
+       "floor), so the "
+       "Observer's error is visible.\n\n";
+  metric_table(o, sums, &ScenarioSummary::truth);
+  o << "\n## Time per behaviour\n\nShare of robot-time in each behaviour (%, mean over trials that "
+       "ran), and "
+       "transitions per trial.\n\n| scenario |";
+  for (int i = 0; i < kBehaviorStateCount; ++i)
+    o << ' ' << coop::to_string(static_cast<BehaviorState>(i)) << " |";
+  o << " transitions |\n|---|";
+  for (int i = 0; i <= kBehaviorStateCount; ++i) o << "---|";
+  o << '\n';
+  for (const ScenarioSummary& s : sums) {
+    o << "| " << s.scenario << " |";
+    for (double v : s.time_share) o << ' ' << fmt(100.0 * v, 1) << " |";
+    o << ' ' << fmt(s.transitions_mean, 1) << " |\n";
+  }
+  return o.str();
+}
+
+std::string summary_csv(const std::vector<ScenarioSummary>& sums) {
+  std::ostringstream o;
+  o << "scenario,trials,successes,success_rate,source,metric,n,mean,sd\n";
+  char buf[64];
+  auto num = [&](double v) -> std::string {
+    if (!std::isfinite(v)) return "";
+    std::snprintf(buf, sizeof buf, "%.10g", v);
+    return buf;
+  };
+  for (const ScenarioSummary& s : sums)
+    for (const auto& [source, stats] :
+         {std::pair<const char*, const MetricStats*>{"observer", &s.observer},
+          std::pair<const char*, const MetricStats*>{"truth", &s.truth}})
+      for (const Column& c : kColumns) {
+        const Stat& st = (*stats).*(c.stat);
+        o << s.scenario << ',' << s.trials << ',' << s.successes << ','
+          << num(s.trials ? static_cast<double>(s.successes) / s.trials : kNaN) << ',' << source
+          << ',' << c.key << ',' << st.n << ',' << num(st.mean) << ',' << num(st.sd) << '\n';
+      }
+  return o.str();
+}
+
+}  // namespace coop::trial

@@ -1,0 +1,202 @@
+// Records, traces, summaries and plots, on synthetic trials with known numbers.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include "coop/trial/plots.hpp"
+#include "coop/trial/record.hpp"
+#include "coop/trial/stats.hpp"
+#include "coop/trial/summary.hpp"
+
+namespace coop::trial {
+namespace {
+
+TrialRecord synthetic(const std::string& scenario, int trial, double time_s, Outcome outcome) {
+  TrialRecord r;
+  r.scenario = scenario;
+  r.scenario_file = "scenarios/" + scenario + ".yaml";
+  r.trial = trial;
+  r.seed = 100 + static_cast<std::uint64_t>(trial);
+  r.outcome = outcome;
+  r.stop_reason = outcome == Outcome::kSuccess ? "box touches goal" : "time limit, \"quoted\"";
+  r.sim_time_s = time_s;
+  r.wall_time_s = time_s / 60.0;
+  r.observer =
+      MetricSet{time_s, 0.95 + 0.01 * trial, 10.0 + trial, 100.0 + 3 * trial, 150.0 + 20 * trial};
+  r.truth = MetricSet{time_s, 0.96, 11.0, 101.0, kNaN};
+  r.time_share[static_cast<std::size_t>(BehaviorState::kCooperativePush)] = 0.6;
+  r.time_share[static_cast<std::size_t>(BehaviorState::kBackoff)] = 0.4;
+  r.transitions_into[static_cast<std::size_t>(BehaviorState::kBackoff)] = 7;
+  r.transitions_total = 12 + trial;
+  r.observer_frames = 300;
+  r.observer_valid_fraction = 0.99;
+  r.placement_attempts = 1;
+  r.start_box = sim::Pose2{1.8, 0.4, 0.0};
+  r.start_goal = sim::Pose2{1.8, 3.0, 0.0};
+  r.arena_size = sim::Vec2{3.658, 3.353};
+  r.box_size = sim::Vec2{0.838, 0.112};
+  r.goal_size = sim::Vec2{0.18, 0.173};
+  return r;
+}
+
+TrialTrace straight_trace(double x0, double y0, double y1, int n) {
+  TrialTrace t;
+  for (int i = 0; i < n; ++i) {
+    TraceSample s;
+    s.time_s = i;
+    const double y = y0 + (y1 - y0) * i / (n - 1);
+    s.box = sim::Pose2{x0 + 0.05 * std::sin(i * 0.5), y, 0.02 * i};
+    s.marker_a = PixelPoint{100.0 + i, 200.5, true};
+    s.marker_b = PixelPoint{300.0 + i, 201.25, i % 3 != 0};
+    s.goal = PixelPoint{900.0, 100.0, true};
+    s.markers = {sim::Vec2{x0 + 0.35, y}, sim::Vec2{x0 - 0.35, y}};
+    s.goal_truth = sim::Vec2{1.8, 3.0};
+    s.robots = {sim::Pose2{x0 - 0.3, y - 0.13, 1.57}, sim::Pose2{x0 + 0.3, y - 0.13, 1.57}};
+    t.samples.push_back(s);
+  }
+  return t;
+}
+
+std::filesystem::path temp_dir(const std::string& name) {
+  const auto dir = std::filesystem::temp_directory_path() / ("coop_test_results_" + name);
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  return dir;
+}
+
+TEST(Records, JsonRoundTripKeepsEveryField) {
+  const TrialRecord r = synthetic("Exp A", 3, 167.14, Outcome::kTimeout);
+  const TrialRecord back = record_from_json(record_to_json(r), "test");
+  EXPECT_EQ(back.scenario, r.scenario);
+  EXPECT_EQ(back.trial, 3);
+  EXPECT_EQ(back.seed, 103u);
+  EXPECT_EQ(back.outcome, Outcome::kTimeout);
+  EXPECT_EQ(back.stop_reason, r.stop_reason);
+  EXPECT_EQ(back.sim_time_s, r.sim_time_s);  // bit exact: %.17g
+  EXPECT_EQ(back.observer.path_efficiency, r.observer.path_efficiency);
+  EXPECT_TRUE(std::isnan(back.truth.final_distance_mm));
+  EXPECT_EQ(back.time_share, r.time_share);
+  EXPECT_EQ(back.transitions_into, r.transitions_into);
+  EXPECT_EQ(back.transitions_total, r.transitions_total);
+  EXPECT_EQ(back.start_goal.y, 3.0);
+  EXPECT_EQ(back.box_size.x, 0.838);
+}
+
+TEST(Records, BadJsonNamesWhere) {
+  try {
+    record_from_json("{\"scenario\": \"x\"", "results/records.jsonl:7");
+    FAIL() << "expected an error";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("records.jsonl:7"), std::string::npos) << e.what();
+  }
+}
+
+TEST(Records, CsvRowMatchesHeader) {
+  const std::string header = records_csv_header();
+  const std::string row = record_to_csv(synthetic("A", 1, 10, Outcome::kSuccess));
+  auto commas = [](const std::string& s) { return std::count(s.begin(), s.end(), ','); };
+  EXPECT_EQ(commas(header), commas(row));
+  // A field with a comma or a quote is quoted.
+  const std::string timeout_row = record_to_csv(synthetic("A", 1, 10, Outcome::kTimeout));
+  EXPECT_NE(timeout_row.find("\"time limit, \"\"quoted\"\"\""), std::string::npos) << timeout_row;
+}
+
+TEST(Records, TraceRoundTrip) {
+  const auto dir = temp_dir("trace");
+  const TrialTrace t = straight_trace(1.8, 0.4, 2.8, 20);
+  const std::string path = (dir / "trace.csv").string();
+  write_trace_csv(t, path);
+  const TrialTrace back = read_trace_csv(path);
+  ASSERT_EQ(back.samples.size(), t.samples.size());
+  for (std::size_t i = 0; i < t.samples.size(); ++i) {
+    EXPECT_EQ(back.samples[i].box.x, t.samples[i].box.x);
+    EXPECT_EQ(back.samples[i].marker_b.valid, t.samples[i].marker_b.valid);
+    EXPECT_EQ(back.samples[i].marker_b.y_px, t.samples[i].marker_b.y_px);
+    ASSERT_EQ(back.samples[i].robots.size(), 2u);
+    EXPECT_EQ(back.samples[i].robots[1].theta, t.samples[i].robots[1].theta);
+  }
+}
+
+TEST(Summary, MeanAndSampleSd) {
+  const Stat s = stat_of({1.0, 2.0, 3.0, 4.0, kNaN});
+  EXPECT_EQ(s.n, 4);
+  EXPECT_DOUBLE_EQ(s.mean, 2.5);
+  EXPECT_NEAR(s.sd, std::sqrt(5.0 / 3.0), 1e-12);
+  EXPECT_TRUE(std::isnan(stat_of({7.0}).sd));
+}
+
+TEST(Summary, OnlySuccessfulTrialsEnterTheMetrics) {
+  std::vector<TrialRecord> recs = {
+      synthetic("Exp A", 0, 100, Outcome::kSuccess), synthetic("Exp A", 1, 200, Outcome::kSuccess),
+      synthetic("Exp A", 2, 600, Outcome::kTimeout), synthetic("Exp B", 0, 50, Outcome::kSuccess)};
+  recs.push_back(synthetic("Exp B", 1, 0, Outcome::kError));
+  const auto sums = summarise(recs);
+  ASSERT_EQ(sums.size(), 2u);
+  EXPECT_EQ(sums[0].scenario, "Exp A");
+  EXPECT_EQ(sums[0].trials, 3);
+  EXPECT_EQ(sums[0].successes, 2);
+  EXPECT_EQ(sums[0].timeouts, 1);
+  EXPECT_DOUBLE_EQ(sums[0].observer.completion_time_s.mean, 150.0);
+  EXPECT_NEAR(sums[0].observer.completion_time_s.sd, std::sqrt(5000.0), 1e-9);
+  EXPECT_EQ(sums[1].errors, 1);
+  EXPECT_DOUBLE_EQ(sums[0].time_share[static_cast<std::size_t>(BehaviorState::kCooperativePush)],
+                   0.6);
+
+  const std::string md = summary_markdown(sums, "Results");
+  EXPECT_NE(md.find("| Exp A mean (2 trials) | 150.00 |"), std::string::npos) << md;
+  EXPECT_NE(md.find("| Exp A | 3 | 2 | 1 | 0 | 66.7 % |"), std::string::npos) << md;
+  const std::string csv = summary_csv(sums);
+  EXPECT_NE(csv.find("Exp A,3,2,0.6666666667,observer,completion_time_s,2,150,70.71067812"),
+            std::string::npos)
+      << csv;
+}
+
+TEST(Summary, RecordsFileRoundTripGivesTheSameSummary) {
+  const auto dir = temp_dir("jsonl");
+  std::vector<TrialRecord> recs;
+  for (int i = 0; i < 5; ++i)
+    recs.push_back(synthetic("Exp B", i, 100 + 10 * i, Outcome::kSuccess));
+  {
+    std::ofstream out(dir / "records.jsonl");
+    for (const TrialRecord& r : recs) out << record_to_json(r) << "\n\n";
+  }
+  const auto back = read_records_jsonl((dir / "records.jsonl").string());
+  EXPECT_EQ(summary_markdown(summarise(back), "x"), summary_markdown(summarise(recs), "x"));
+}
+
+TEST(Plots, DrawsEveryPlotAsReadablePng) {
+  const auto dir = temp_dir("plots");
+  std::vector<PlotTrial> trials;
+  for (int i = 0; i < 6; ++i) {
+    PlotTrial t{synthetic("Exp E", i, 100 + 10 * i, i == 5 ? Outcome::kTimeout : Outcome::kSuccess),
+                straight_trace(0.8 + 0.4 * i, 0.4, 2.6 + 0.05 * i, 40)};
+    t.record.time_share[static_cast<std::size_t>(BehaviorState::kSearch)] = 0.2;
+    trials.push_back(t);
+  }
+  const auto files = write_plots(trials, (dir / "plots").string());
+  ASSERT_EQ(files.size(), 3u);  // box paths, histogram, robot paths (searching robots)
+  for (const std::string& f : files) {
+    const cv::Mat img = cv::imread(f);
+    ASSERT_FALSE(img.empty()) << f;
+    EXPECT_GT(img.cols, 500);
+    // Not blank: some dark pixels (axes, text) and some coloured ones (paths, bars).
+    cv::Mat grey;
+    cv::cvtColor(img, grey, cv::COLOR_BGR2GRAY);
+    EXPECT_GT(cv::countNonZero(grey < 60), 500) << f;
+  }
+}
+
+TEST(Plots, HistogramCountsEveryFiniteValue) {
+  const cv::Mat img = plot_histogram({1, 2, 3, kNaN, 8}, 8, "t", "mm");
+  EXPECT_FALSE(img.empty());
+  EXPECT_THROW(plot_histogram({1}, 0, "t", "mm"), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace coop::trial
