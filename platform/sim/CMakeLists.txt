@@ -1,5 +1,5 @@
 # The simulated backend: one robot of the Box2D world behind the platform interfaces (C++17).
-if(COOP_ROBOT_ONLY)
+if(COOP_ROBOT_ONLY OR NOT EXISTS ${PROJECT_SOURCE_DIR}/sim/world/CMakeLists.txt)
   return()
 endif()
 add_library(coop_platform_sim STATIC src/backend.cpp)
