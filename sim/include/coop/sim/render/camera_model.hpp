@@ -1,0 +1,50 @@
+// The camera models the renderer draws with, in OpenCV's conventions, so that tests, the
+// checkerboard calibration and the metrics can project world points themselves.
+#pragma once
+
+#include <opencv2/core.hpp>
+
+#include "coop/sim/scenario.hpp"
+
+namespace coop::sim::render {
+
+/// A pinhole camera with OpenCV's lens model. Camera frame: x right, y down, z forward.
+/// Pixel coordinates: the centre of the top-left pixel is (0, 0) (OpenCV's convention).
+struct CameraModel {
+  int width_px = 0;
+  int height_px = 0;
+  cv::Matx33d K = cv::Matx33d::eye();           ///< camera matrix
+  cv::Mat dist = cv::Mat::zeros(1, 5, CV_64F);  ///< k1, k2, p1, p2, k3 (1×5, CV_64F)
+  cv::Matx33d R = cv::Matx33d::eye();           ///< world → camera rotation
+  cv::Vec3d rvec;                               ///< Rodrigues vector of R
+  cv::Vec3d tvec;                               ///< world → camera translation, metres
+  Vec3 position;                                ///< camera centre in the world, metres
+  double near_m = 0.05;                         ///< near clipping plane, metres
+  double far_m = 60.0;                          ///< far clipping plane, metres
+
+  /// World point (metres) → camera frame (metres).
+  cv::Vec3d to_camera(const Vec3& p) const;
+  /// World point → pixel, with the lens distortion (same as cv::projectPoints).
+  cv::Point2d project(const Vec3& p) const;
+  /// World point → pixel without distortion (the ideal pinhole image).
+  cv::Point2d project_pinhole(const Vec3& p) const;
+  bool has_distortion() const;
+};
+
+/// The world → camera rotation of a camera at `position` looking at `look_at`, with the image's
+/// up direction the projection of world +z (world +y if the camera looks straight down).
+cv::Matx33d look_at_rotation(const Vec3& position, const Vec3& look_at);
+
+/// The Observer's webcam. fx from hfov when fx_px is 0 (fy = fx when fy_px is 0); cx, cy at the
+/// image centre ((w − 1) / 2, (h − 1) / 2) when both are 0.
+CameraModel overhead_camera_model(const OverheadCameraConfig& config);
+
+/// Where a robot's eye sits: at the front of the body (body radius along the heading),
+/// eye.height_m above the floor, looking forward, level.
+Vec3 eye_position(const EyeCameraConfig& eye, const RobotModel& model, const Pose2& robot_pose);
+
+/// A robot's eye: square pixels, fx from eye.hfov_rad, centred, no distortion.
+CameraModel eye_camera_model(const EyeCameraConfig& eye, const RobotModel& model,
+                             const Pose2& robot_pose);
+
+}  // namespace coop::sim::render

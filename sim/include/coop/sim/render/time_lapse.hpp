@@ -1,0 +1,70 @@
+// Products of a trial for people: a time-lapse picture and a video of the Observer's view.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include <opencv2/core.hpp>
+#include <opencv2/videoio.hpp>
+
+namespace coop::sim::render {
+
+struct TimeLapseOptions {
+  /// A pixel belongs to a moving object when |ΔB| + |ΔG| + |ΔR| against the background exceeds
+  /// this (0–765 scale; sensor noise of SD 2 stays far below it).
+  double threshold = 40.0;
+  /// Opacity of the first frame's moving objects; it rises linearly to 1 for the last frame, so
+  /// the final pose is solid and earlier ones are ghosts fading into the past.
+  double first_alpha = 0.3;
+  /// Frames kept; beyond it every other frame is dropped (intervals stay regular, doubled).
+  int max_frames = 40;
+};
+
+/// The thesis's Figure 33 style picture: frames taken at regular intervals, each frame's moving
+/// objects (found against a background) blended onto the background in time order.
+class TimeLapse {
+ public:
+  explicit TimeLapse(const TimeLapseOptions& options = {});
+  /// The scene without its moving objects (e.g. SceneRenderer::render_overhead with draw_box and
+  /// draw_robots off). Without one, the per-pixel median of the frames is used.
+  void set_background(const cv::Mat& bgr);
+  /// Adds a BGR 8UC3 frame (all frames and the background must have the same size).
+  void add(const cv::Mat& bgr);
+  int frame_count() const { return static_cast<int>(frames_.size()); }
+  /// The composite, BGR 8UC3. Throws std::logic_error with no frames.
+  cv::Mat compose() const;
+  /// compose() written as PNG; throws std::runtime_error if it cannot be written.
+  void write_png(const std::string& path) const;
+
+ private:
+  cv::Mat median_background() const;
+  TimeLapseOptions options_;
+  cv::Mat background_;
+  std::vector<cv::Mat> frames_;
+  int stride_ = 1;  // keep every stride_-th added frame
+  int added_ = 0;
+};
+
+/// A video of BGR frames over cv::VideoWriter. "MJPG" in an .avi needs no codec library
+/// (OpenCV's built-in Motion-JPEG writer is the fallback when FFmpeg is unavailable).
+class VideoRecorder {
+ public:
+  /// Throws std::runtime_error if the file cannot be opened.
+  VideoRecorder(const std::string& path, double fps, cv::Size frame_size,
+                const std::string& fourcc = "MJPG");
+  ~VideoRecorder();
+  VideoRecorder(const VideoRecorder&) = delete;
+  VideoRecorder& operator=(const VideoRecorder&) = delete;
+  /// Appends a BGR 8UC3 frame of the size given at construction (throws otherwise).
+  void write(const cv::Mat& bgr);
+  int frame_count() const { return frames_; }
+  /// Finishes the file (also done by the destructor).
+  void close();
+
+ private:
+  cv::VideoWriter writer_;
+  cv::Size size_;
+  int frames_ = 0;
+};
+
+}  // namespace coop::sim::render

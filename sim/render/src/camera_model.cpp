@@ -1,0 +1,95 @@
+#include "coop/sim/render/camera_model.hpp"
+
+#include <cmath>
+#include <vector>
+
+#include <opencv2/calib3d.hpp>
+
+namespace coop::sim::render {
+namespace {
+
+cv::Vec3d vec(const Vec3& p) {
+  return {p.x, p.y, p.z};
+}
+
+void set_pose(CameraModel& cam, const cv::Matx33d& R, const Vec3& position) {
+  cam.R = R;
+  cam.position = position;
+  cam.tvec = -(R * vec(position));
+  cv::Rodrigues(cv::Mat(R), cam.rvec);
+}
+
+}  // namespace
+
+cv::Vec3d CameraModel::to_camera(const Vec3& p) const {
+  return R * vec(p) + tvec;
+}
+
+cv::Point2d CameraModel::project(const Vec3& p) const {
+  std::vector<cv::Point3d> world{cv::Point3d(p.x, p.y, p.z)};
+  std::vector<cv::Point2d> image;
+  cv::projectPoints(world, rvec, tvec, K, dist, image);
+  return image[0];
+}
+
+cv::Point2d CameraModel::project_pinhole(const Vec3& p) const {
+  const cv::Vec3d c = to_camera(p);
+  return {K(0, 0) * c[0] / c[2] + K(0, 2), K(1, 1) * c[1] / c[2] + K(1, 2)};
+}
+
+bool CameraModel::has_distortion() const {
+  return cv::countNonZero(dist) > 0;
+}
+
+cv::Matx33d look_at_rotation(const Vec3& position, const Vec3& look_at) {
+  cv::Vec3d forward = cv::normalize(vec(look_at) - vec(position));
+  cv::Vec3d up(0.0, 0.0, 1.0);
+  if (std::abs(forward.dot(up)) > 0.999999) up = cv::Vec3d(0.0, 1.0, 0.0);
+  const cv::Vec3d right = cv::normalize(forward.cross(up));
+  const cv::Vec3d down = forward.cross(right);
+  return cv::Matx33d(right[0], right[1], right[2], down[0], down[1], down[2], forward[0],
+                     forward[1], forward[2]);
+}
+
+CameraModel overhead_camera_model(const OverheadCameraConfig& config) {
+  const Intrinsics& in = config.intrinsics;
+  CameraModel cam;
+  cam.width_px = in.width_px;
+  cam.height_px = in.height_px;
+  const double fx = in.fx_px > 0.0 ? in.fx_px : 0.5 * in.width_px / std::tan(0.5 * in.hfov_rad);
+  const double fy = in.fy_px > 0.0 ? in.fy_px : fx;
+  const bool centred = in.cx_px == 0.0 && in.cy_px == 0.0;
+  const double cx = centred ? 0.5 * (in.width_px - 1) : in.cx_px;
+  const double cy = centred ? 0.5 * (in.height_px - 1) : in.cy_px;
+  cam.K = cv::Matx33d(fx, 0.0, cx, 0.0, fy, cy, 0.0, 0.0, 1.0);
+  const Distortion& d = in.distortion;
+  cam.dist = (cv::Mat_<double>(1, 5) << d.k1, d.k2, d.p1, d.p2, d.k3);
+  set_pose(cam, look_at_rotation(config.position, config.look_at), config.position);
+  cam.near_m = 0.05;
+  cam.far_m = 60.0;
+  return cam;
+}
+
+Vec3 eye_position(const EyeCameraConfig& eye, const RobotModel& model, const Pose2& robot_pose) {
+  return Vec3{robot_pose.x + model.body_radius_m * std::cos(robot_pose.theta),
+              robot_pose.y + model.body_radius_m * std::sin(robot_pose.theta), eye.height_m};
+}
+
+CameraModel eye_camera_model(const EyeCameraConfig& eye, const RobotModel& model,
+                             const Pose2& robot_pose) {
+  CameraModel cam;
+  cam.width_px = eye.width_px;
+  cam.height_px = eye.height_px;
+  const double f = 0.5 * eye.width_px / std::tan(0.5 * eye.hfov_rad);
+  cam.K = cv::Matx33d(f, 0.0, 0.5 * (eye.width_px - 1), 0.0, f, 0.5 * (eye.height_px - 1), 0.0, 0.0,
+                      1.0);
+  const double c = std::cos(robot_pose.theta), s = std::sin(robot_pose.theta);
+  // x right, y down, z forward; level with the floor.
+  const cv::Matx33d R(s, -c, 0.0, 0.0, 0.0, -1.0, c, s, 0.0);
+  set_pose(cam, R, eye_position(eye, model, robot_pose));
+  cam.near_m = eye.near_m;
+  cam.far_m = 40.0;
+  return cam;
+}
+
+}  // namespace coop::sim::render

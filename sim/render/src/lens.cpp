@@ -1,0 +1,112 @@
+#include "lens.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+#include <opencv2/imgproc.hpp>
+
+namespace coop::sim::render {
+namespace {
+
+struct Coeffs {
+  double k1, k2, p1, p2, k3;
+};
+
+Coeffs coeffs(const cv::Mat& dist) {
+  const auto* d = dist.ptr<double>();
+  return {d[0], d[1], d[2], d[3], d[4]};
+}
+
+// OpenCV's forward model and its Jacobian.
+void distort(const Coeffs& k, double x, double y, double& xd, double& yd, double J[4]) {
+  const double r2 = x * x + y * y;
+  const double radial = 1.0 + r2 * (k.k1 + r2 * (k.k2 + r2 * k.k3));
+  const double dradial_dr2 = k.k1 + r2 * (2.0 * k.k2 + 3.0 * r2 * k.k3);
+  xd = x * radial + 2.0 * k.p1 * x * y + k.p2 * (r2 + 2.0 * x * x);
+  yd = y * radial + k.p1 * (r2 + 2.0 * y * y) + 2.0 * k.p2 * x * y;
+  J[0] = radial + 2.0 * x * x * dradial_dr2 + 2.0 * k.p1 * y + 6.0 * k.p2 * x;
+  J[1] = 2.0 * x * y * dradial_dr2 + 2.0 * k.p1 * x + 2.0 * k.p2 * y;
+  J[2] = 2.0 * x * y * dradial_dr2 + 2.0 * k.p1 * x + 2.0 * k.p2 * y;
+  J[3] = radial + 2.0 * y * y * dradial_dr2 + 6.0 * k.p1 * y + 2.0 * k.p2 * x;
+}
+
+}  // namespace
+
+cv::Point2d undistort_normalised(cv::Point2d target, const cv::Mat& dist) {
+  const Coeffs k = coeffs(dist);
+  double x = target.x, y = target.y;
+  for (int i = 0; i < 50; ++i) {
+    double xd, yd, J[4];
+    distort(k, x, y, xd, yd, J);
+    const double ex = xd - target.x, ey = yd - target.y;
+    if (ex * ex + ey * ey < 1e-26) break;
+    const double det = J[0] * J[3] - J[1] * J[2];
+    if (std::abs(det) < 1e-12) break;
+    x -= (J[3] * ex - J[1] * ey) / det;
+    y -= (J[0] * ey - J[2] * ex) / det;
+  }
+  return {x, y};
+}
+
+LensWarp::LensWarp(const CameraModel& camera)
+    : identity_(!camera.has_distortion()), K_(camera.K), size_(camera.width_px, camera.height_px) {
+  if (identity_) return;
+  const int w = camera.width_px, h = camera.height_px;
+  const double fx = camera.K(0, 0), fy = camera.K(1, 1);
+  const double cx = camera.K(0, 2), cy = camera.K(1, 2);
+  // Undistorted position of every frame pixel, in pixels relative to the principal point.
+  cv::Mat ux(h, w, CV_32F), uy(h, w, CV_32F);
+  double u_min = 1e9, u_max = -1e9, v_min = 1e9, v_max = -1e9;
+  for (int v = 0; v < h; ++v) {
+    auto* px = ux.ptr<float>(v);
+    auto* py = uy.ptr<float>(v);
+    for (int u = 0; u < w; ++u) {
+      const cv::Point2d p = undistort_normalised({(u - cx) / fx, (v - cy) / fy}, camera.dist);
+      const double du = fx * p.x, dv = fy * p.y;
+      px[u] = static_cast<float>(du);
+      py[u] = static_cast<float>(dv);
+      u_min = std::min(u_min, du);
+      u_max = std::max(u_max, du);
+      v_min = std::min(v_min, dv);
+      v_max = std::max(v_max, dv);
+    }
+  }
+  // Two pixels of margin for bilinear sampling.
+  const double pad = 2.0;
+  const double new_cx = std::ceil(-u_min + pad), new_cy = std::ceil(-v_min + pad);
+  size_ = cv::Size(static_cast<int>(std::ceil(new_cx + u_max + pad)) + 1,
+                   static_cast<int>(std::ceil(new_cy + v_max + pad)) + 1);
+  if (size_.width > 8192 || size_.height > 8192)
+    throw std::invalid_argument("render: lens distortion needs an undistorted view of " +
+                                std::to_string(size_.width) + "x" + std::to_string(size_.height) +
+                                " px (too strong)");
+  // Keep the sub-pixel part of the principal point so the two images agree exactly.
+  const double sx = new_cx + (cx - std::floor(cx)), sy = new_cy + (cy - std::floor(cy));
+  K_ = cv::Matx33d(fx, 0.0, sx, 0.0, fy, sy, 0.0, 0.0, 1.0);
+  ux += sx;
+  uy += sy;
+  cv::convertMaps(ux, uy, map1_, map2_, CV_16SC2);
+}
+
+void LensWarp::apply(const cv::Mat& src, cv::Mat& dst) const {
+  cv::remap(src, dst, map1_, map2_, cv::INTER_LINEAR, cv::BORDER_REPLICATE);
+}
+
+SensorNoise::SensorNoise(cv::Size frame, double sd, std::uint64_t seed) : rng_(seed) {
+  if (!(sd > 0.0)) return;
+  cv::Mat field(frame.height + kMargin, frame.width + kMargin, CV_32FC3);
+  cv::RNG(seed ^ 0x9E3779B97F4A7C15ULL).fill(field, cv::RNG::NORMAL, 0.0, sd);
+  field.convertTo(plus_, CV_8UC3);  // saturates negatives to 0
+  cv::Mat negated = -field;
+  negated.convertTo(minus_, CV_8UC3);
+}
+
+void SensorNoise::apply(cv::Mat& bgr) {
+  std::uniform_int_distribution<int> offset(0, kMargin);
+  const cv::Rect roi(offset(rng_), offset(rng_), bgr.cols, bgr.rows);
+  cv::add(bgr, plus_(roi), bgr);
+  cv::subtract(bgr, minus_(roi), bgr);
+}
+
+}  // namespace coop::sim::render

@@ -1,0 +1,53 @@
+// Internal: the overhead camera's lens (undistorted render → distorted frame) and its sensor
+// noise.
+#pragma once
+
+#include <cstdint>
+#include <random>
+
+#include <opencv2/core.hpp>
+
+#include "coop/sim/render/camera_model.hpp"
+
+namespace coop::sim::render {
+
+/// Resamples a pinhole render into the distorted frame of `camera` with a fixed-point map
+/// computed once. The pinhole view keeps the focal lengths and grows (or shrinks) so that every
+/// frame pixel has a source: no black borders under barrel distortion.
+class LensWarp {
+ public:
+  explicit LensWarp(const CameraModel& camera);
+  bool identity() const { return identity_; }
+  const cv::Matx33d& pinhole_K() const { return K_; }
+  cv::Size pinhole_size() const { return size_; }
+  /// src: pinhole_size(), any type remap accepts; dst: the camera's frame size.
+  void apply(const cv::Mat& src, cv::Mat& dst) const;
+
+ private:
+  bool identity_ = true;
+  cv::Matx33d K_;
+  cv::Size size_;
+  cv::Mat map1_, map2_;  // CV_16SC2 + CV_16UC1
+};
+
+/// Inverts OpenCV's distortion: distorted normalised (xd, yd) → undistorted (x, y), by Newton's
+/// method (converges to 1e-12 where the lens model does not fold).
+cv::Point2d undistort_normalised(cv::Point2d distorted, const cv::Mat& dist);
+
+/// Zero-mean Gaussian pixel noise from a pre-generated field, shifted by a seeded random offset
+/// each frame (drawing fresh normals per frame costs several milliseconds).
+class SensorNoise {
+ public:
+  SensorNoise() = default;
+  SensorNoise(cv::Size frame, double sd, std::uint64_t seed);
+  bool active() const { return !plus_.empty(); }
+  /// Adds noise to a BGR 8UC3 frame of the size given at construction, saturating.
+  void apply(cv::Mat& bgr);
+
+ private:
+  static constexpr int kMargin = 64;
+  cv::Mat plus_, minus_;  // the positive and negative parts, 8UC3
+  std::mt19937_64 rng_;
+};
+
+}  // namespace coop::sim::render

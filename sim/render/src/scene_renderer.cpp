@@ -1,0 +1,348 @@
+#include "coop/sim/render/scene_renderer.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include <opencv2/imgproc.hpp>
+
+#include "coop/sim/geometry.hpp"
+#include "gl.hpp"
+#include "lens.hpp"
+#include "scene_meshes.hpp"
+
+namespace coop::sim::render {
+namespace {
+
+// OpenCV camera frame → GL clip space for a target of w × h pixels. Pixel centres: OpenCV's u
+// is GL's window x − 0.5. The y axis is not flipped, so GL's first row (the first row
+// glReadPixels returns) is the image's top row, as OpenCV expects.
+cv::Matx44d projection(const cv::Matx33d& K, int w, int h, double n, double f) {
+  return cv::Matx44d(2.0 * K(0, 0) / w, 0.0, 2.0 * (K(0, 2) + 0.5) / w - 1.0, 0.0,  //
+                     0.0, 2.0 * K(1, 1) / h, 2.0 * (K(1, 2) + 0.5) / h - 1.0, 0.0,  //
+                     0.0, 0.0, (f + n) / (f - n), -2.0 * f * n / (f - n),           //
+                     0.0, 0.0, 1.0, 0.0);
+}
+
+cv::Matx44d view(const CameraModel& cam) {
+  const cv::Matx33d& R = cam.R;
+  const cv::Vec3d& t = cam.tvec;
+  return cv::Matx44d(R(0, 0), R(0, 1), R(0, 2), t[0], R(1, 0), R(1, 1), R(1, 2), t[1], R(2, 0),
+                     R(2, 1), R(2, 2), t[2], 0.0, 0.0, 0.0, 1.0);
+}
+
+cv::Matx44d pose_matrix(const Pose2& p) {
+  const double c = std::cos(p.theta), s = std::sin(p.theta);
+  return cv::Matx44d(c, -s, 0.0, p.x, s, c, 0.0, p.y, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 0.0, 1.0);
+}
+
+// Distance from a floor point to an oriented rectangle (centre pose, half sizes); 0 inside.
+double rect_distance(Vec2 p, const Pose2& centre, double hx, double hy) {
+  const double c = std::cos(centre.theta), s = std::sin(centre.theta);
+  const double dx = p.x - centre.x, dy = p.y - centre.y;
+  const double lx = std::abs(c * dx + s * dy) - hx, ly = std::abs(-s * dx + c * dy) - hy;
+  return std::hypot(std::max(lx, 0.0), std::max(ly, 0.0));
+}
+
+struct Light {
+  float dir[3];
+  float ambient, diffuse;
+};
+
+// One light from above and slightly to the side; the diffuse gain makes an upward face exactly
+// its own colour (see the vertex shader).
+Light make_light() {
+  const double lx = 0.25, ly = 0.35, lz = 0.90, n = std::sqrt(lx * lx + ly * ly + lz * lz);
+  const double ambient = 0.5;
+  return Light{{static_cast<float>(lx / n), static_cast<float>(ly / n), static_cast<float>(lz / n)},
+               static_cast<float>(ambient),
+               static_cast<float>((1.0 - ambient) / (lz / n))};
+}
+
+}  // namespace
+
+struct SceneRenderer::Impl {
+  RenderContext::Impl& gl;
+  Scenario scenario;
+  CameraModel overhead;
+  LensWarp lens;
+  SensorNoise noise;
+  RenderTarget overhead_target;
+  std::vector<RenderTarget> eye_targets;  // one per robot, created on first use
+  std::vector<std::uint32_t> eye_seq;
+  std::vector<Checkerboard> boards;
+  std::vector<FloorPatch> patches;
+  Mesh solids, decals, box, box_patches, goal, robot;
+  struct Led {
+    Rgb8 colour{0, 0, 0};
+    Mesh mesh;
+  };
+  std::vector<Led> leds;
+  cv::Mat rgba, warped;
+  Light light = make_light();
+
+  Impl(RenderContext& context, const Scenario& sc, std::uint64_t seed)
+      : gl(context.impl()),
+        scenario(sc),
+        overhead(overhead_camera_model(sc.overhead)),
+        lens(overhead),
+        noise(cv::Size(overhead.width_px, overhead.height_px), sc.overhead.noise_sd, seed) {
+    gl.make_current();
+    overhead_target = RenderTarget(lens.pinhole_size().width, lens.pinhole_size().height);
+    solids = Mesh(build_static_solids(sc).vertices());
+    box = Mesh(build_box(sc.box).vertices());
+    box_patches = Mesh(build_box_patches(sc.box).vertices());
+    goal = Mesh(build_goal(sc.goal).vertices());
+    robot = Mesh(build_robot(sc.robot_model).vertices());
+    rebuild_decals();
+  }
+
+  void rebuild_decals() {
+    gl.make_current();
+    decals = Mesh(build_floor_decals(scenario, boards, patches).vertices());
+  }
+
+  void set_model(const cv::Matx44d& view_proj, const cv::Matx44d& model) {
+    const cv::Matx44d mvp = view_proj * model;
+    float m[16], r[9];
+    for (int c = 0; c < 4; ++c)
+      for (int row = 0; row < 4; ++row) m[c * 4 + row] = static_cast<float>(mvp(row, c));
+    for (int c = 0; c < 3; ++c)
+      for (int row = 0; row < 3; ++row) r[c * 3 + row] = static_cast<float>(model(row, c));
+    glUniformMatrix4fv(gl.u_mvp, 1, GL_FALSE, m);
+    glUniformMatrix3fv(gl.u_rot, 1, GL_FALSE, r);
+  }
+
+  const Mesh& led_mesh(std::size_t i, Rgb8 colour) {
+    if (leds.size() <= i) leds.resize(i + 1);
+    Led& led = leds[i];
+    const bool same =
+        led.colour.r == colour.r && led.colour.g == colour.g && led.colour.b == colour.b;
+    if (led.mesh.empty() || !same) {
+      led.colour = colour;
+      led.mesh = Mesh(build_led(scenario.robot_model, colour).vertices());
+    }
+    return led.mesh;
+  }
+
+  // Draws the whole scene with the current target bound. Decals (coplanar with what they lie on)
+  // go in a second pass pulled towards the camera by a polygon offset, so nothing is lifted
+  // and projections stay exact.
+  void draw(const cv::Matx44d& view_proj, const WorldSnapshot& snap, bool draw_box,
+            bool draw_robots) {
+    glUseProgram(gl.program);
+    glUniform3fv(gl.u_light, 1, light.dir);
+    glUniform1f(gl.u_ambient, light.ambient);
+    glUniform1f(gl.u_diffuse, light.diffuse);
+    glClearColor(0.47f, 0.47f, 0.49f, 1.0f);
+    glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
+    const cv::Matx44d identity = cv::Matx44d::eye();
+    set_model(view_proj, identity);
+    solids.draw();
+    set_model(view_proj, pose_matrix(snap.goal));
+    goal.draw();
+    const cv::Matx44d box_model = pose_matrix(snap.box.pose);
+    if (draw_box) {
+      set_model(view_proj, box_model);
+      box.draw();
+    }
+    if (draw_robots) {
+      for (const RobotSnapshot& r : snap.robots) {
+        set_model(view_proj, pose_matrix(r.pose));
+        robot.draw();
+      }
+    }
+    glEnable(GL_POLYGON_OFFSET_FILL);
+    glPolygonOffset(-1.0f, -2.0f);
+    set_model(view_proj, identity);
+    decals.draw();
+    if (draw_box) {
+      set_model(view_proj, box_model);
+      box_patches.draw();
+    }
+    if (draw_robots) {
+      for (std::size_t i = 0; i < snap.robots.size(); ++i) {
+        set_model(view_proj, pose_matrix(snap.robots[i].pose));
+        led_mesh(i, snap.robots[i].top_led).draw();
+      }
+    }
+    glDisable(GL_POLYGON_OFFSET_FILL);
+    glBindVertexArray(0);
+  }
+
+  const cv::Mat& render_pinhole(const WorldSnapshot& snap, const OverheadOptions& opt) {
+    gl.make_current();
+    const cv::Size size = lens.pinhole_size();
+    overhead_target.bind();
+    const cv::Matx44d vp =
+        projection(lens.pinhole_K(), size.width, size.height, overhead.near_m, overhead.far_m) *
+        view(overhead);
+    draw(vp, snap, opt.draw_box, opt.draw_robots);
+    rgba.create(size, CV_8UC4);
+    overhead_target.read_rgba(rgba.data);
+    return rgba;
+  }
+
+  RenderTarget& eye_target(int i) {
+    if (static_cast<int>(eye_targets.size()) <= i) {
+      eye_targets.resize(i + 1);
+      eye_seq.resize(i + 1, 0);
+    }
+    RenderTarget& t = eye_targets[i];
+    if (t.width() == 0) t = RenderTarget(scenario.eye.width_px, scenario.eye.height_px);
+    return t;
+  }
+};
+
+SceneRenderer::SceneRenderer(RenderContext& context, const Scenario& scenario,
+                             std::uint64_t noise_seed)
+    : impl_(new Impl(context, scenario, noise_seed)) {}
+
+SceneRenderer::~SceneRenderer() {
+  // GL objects are deleted with the context current.
+  impl_->gl.make_current();
+}
+
+void SceneRenderer::add_checkerboard(const Checkerboard& board) {
+  impl_->boards.push_back(board);
+  impl_->rebuild_decals();
+}
+
+void SceneRenderer::add_floor_patch(const FloorPatch& patch) {
+  impl_->patches.push_back(patch);
+  impl_->rebuild_decals();
+}
+
+void SceneRenderer::clear_extras() {
+  impl_->boards.clear();
+  impl_->patches.clear();
+  impl_->rebuild_decals();
+}
+
+const CameraModel& SceneRenderer::overhead_model() const {
+  return impl_->overhead;
+}
+
+PinholeView SceneRenderer::overhead_pinhole_view() const {
+  return PinholeView{impl_->lens.pinhole_K(), impl_->lens.pinhole_size()};
+}
+
+const Scenario& SceneRenderer::scenario() const {
+  return impl_->scenario;
+}
+
+const cv::Mat& SceneRenderer::render_overhead_rgba(const WorldSnapshot& snapshot,
+                                                   const OverheadOptions& options) {
+  return impl_->render_pinhole(snapshot, options);
+}
+
+void SceneRenderer::render_overhead(const WorldSnapshot& snapshot, cv::Mat& out,
+                                    const OverheadOptions& options) {
+  Impl& m = *impl_;
+  const cv::Mat& rgba = m.render_pinhole(snapshot, options);
+  if (options.lens && !m.lens.identity()) {
+    m.lens.apply(rgba, m.warped);
+    cv::cvtColor(m.warped, out, cv::COLOR_RGBA2BGR);
+  } else if (m.lens.identity()) {
+    cv::cvtColor(rgba, out, cv::COLOR_RGBA2BGR);
+  } else {
+    // No lens asked for on a distorted camera: the central frame-sized crop of the pinhole view.
+    const cv::Matx33d& K = m.lens.pinhole_K();
+    const int x0 = static_cast<int>(std::lround(K(0, 2) - m.overhead.K(0, 2)));
+    const int y0 = static_cast<int>(std::lround(K(1, 2) - m.overhead.K(1, 2)));
+    const cv::Rect roi = cv::Rect(x0, y0, m.overhead.width_px, m.overhead.height_px) &
+                         cv::Rect(0, 0, rgba.cols, rgba.rows);
+    out.create(m.overhead.height_px, m.overhead.width_px, CV_8UC3);
+    out.setTo(cv::Scalar::all(0));
+    cv::Mat dst = out(cv::Rect(roi.x - x0, roi.y - y0, roi.width, roi.height));
+    cv::cvtColor(rgba(roi), dst, cv::COLOR_RGBA2BGR);
+  }
+  if (options.noise) {
+    if (m.scenario.overhead.blur_sigma_px > 0.0)
+      cv::GaussianBlur(out, out, cv::Size(0, 0), m.scenario.overhead.blur_sigma_px);
+    if (m.noise.active()) m.noise.apply(out);
+  }
+}
+
+cv::Mat SceneRenderer::render_overhead(const WorldSnapshot& snapshot,
+                                       const OverheadOptions& options) {
+  cv::Mat out;
+  render_overhead(snapshot, out, options);
+  return out;
+}
+
+CameraModel SceneRenderer::eye_model(const WorldSnapshot& snapshot, int robot_index) const {
+  return eye_camera_model(impl_->scenario.eye, impl_->scenario.robot_model,
+                          snapshot.robots.at(static_cast<std::size_t>(robot_index)).pose);
+}
+
+bool SceneRenderer::eye_blocked(const WorldSnapshot& snap, int robot_index) const {
+  const Scenario& sc = impl_->scenario;
+  const RobotSnapshot& me = snap.robots.at(static_cast<std::size_t>(robot_index));
+  const Vec3 e3 = eye_position(sc.eye, sc.robot_model, me.pose);
+  const Vec2 e{e3.x, e3.y};
+  const double near = sc.eye.near_m;
+  const BoxConfig& box = sc.box;
+  if (rect_distance(e, snap.box.pose, 0.5 * box.length_m, 0.5 * box.width_m) < near) return true;
+  if (box.markers.kind == MarkerKind::kCube) {
+    const double s = box.markers.size_m, along = 0.5 * box.length_m + 0.5 * s;
+    for (double sign : {1.0, -1.0}) {
+      const Vec2 c = to_world(snap.box.pose, sign * along, 0.0);
+      if (rect_distance(e, Pose2{c.x, c.y, snap.box.pose.theta}, 0.5 * s, 0.5 * s) < near)
+        return true;
+    }
+  }
+  if (rect_distance(e, snap.goal, 0.5 * sc.goal.size_x_m, 0.5 * sc.goal.size_y_m) < near)
+    return true;
+  for (std::size_t i = 0; i < snap.robots.size(); ++i) {
+    if (static_cast<int>(i) == robot_index) continue;
+    const Pose2& p = snap.robots[i].pose;
+    if (std::hypot(e.x - p.x, e.y - p.y) - sc.robot_model.body_radius_m < near) return true;
+  }
+  if (sc.arena.walls) {
+    const double wall =
+        std::min(std::min(e.x, sc.arena.width_m - e.x), std::min(e.y, sc.arena.length_m - e.y));
+    if (wall < near) return true;
+  }
+  return false;
+}
+
+void SceneRenderer::render_eye(const WorldSnapshot& snap, int robot_index, ImageRgb& out) {
+  Impl& m = *impl_;
+  const EyeCameraConfig& eye = m.scenario.eye;
+  RenderTarget& target = m.eye_target(robot_index);
+  out.width_px = eye.width_px;
+  out.height_px = eye.height_px;
+  out.rgb.resize(static_cast<std::size_t>(eye.width_px) * eye.height_px * 3);
+  out.stamp_s = snap.time_s;
+  out.seq = ++m.eye_seq[static_cast<std::size_t>(robot_index)];
+  if (eye_blocked(snap, robot_index)) {
+    for (std::size_t i = 0; i < out.rgb.size(); i += 3) {
+      out.rgb[i] = kBlockedEyeColour.r;
+      out.rgb[i + 1] = kBlockedEyeColour.g;
+      out.rgb[i + 2] = kBlockedEyeColour.b;
+    }
+    return;
+  }
+  m.gl.make_current();
+  target.bind();
+  const CameraModel cam = eye_model(snap, robot_index);
+  const cv::Matx44d vp =
+      projection(cam.K, eye.width_px, eye.height_px, cam.near_m, cam.far_m) * view(cam);
+  // The robot's own body is behind the lens plane, so drawing all robots is correct.
+  m.draw(vp, snap, true, true);
+  cv::Mat rgba(eye.height_px, eye.width_px, CV_8UC4);
+  target.read_rgba(rgba.data);
+  cv::Mat rgb(eye.height_px, eye.width_px, CV_8UC3, out.rgb.data());
+  cv::cvtColor(rgba, rgb, cv::COLOR_RGBA2RGB);
+}
+
+ImageRgb SceneRenderer::render_eye(const WorldSnapshot& snapshot, int robot_index) {
+  ImageRgb out;
+  render_eye(snapshot, robot_index, out);
+  return out;
+}
+
+}  // namespace coop::sim::render
