@@ -6,3 +6,9 @@ endif()
 coop_add_test(khepera_tests SOURCES khepera_robot_test.cpp LIBS coop::platform_khepera
               coop_fake_libkhepera)
 coop_robot_side(khepera_tests)
+
+# The robot file parser of coop-robot (tools/robot).
+if(TARGET coop_robot_file)
+  coop_add_test(robot_file_tests SOURCES robot_file_test.cpp LIBS coop_robot_file)
+  coop_robot_side(robot_file_tests)
+endif()

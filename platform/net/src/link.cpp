@@ -23,12 +23,17 @@ std::int64_t to_us(double s) {
 // Bounded so a flood cannot stall the control tick.
 template <typename Use>
 void drain(UdpSocket& socket, const Key& key, ReplayFilter& filter, LinkStats& stats, double now_s,
-           PayloadType wanted, int own_id, Use use) {
+           PayloadType wanted, int own_id, const std::uint32_t* only_from, Use use) {
   std::uint8_t buf[kMaxDatagramBytes + 1];
   for (int i = 0; i < 1024; ++i) {
-    const long n = socket.receive(buf, sizeof buf);
+    Endpoint from;
+    const long n = socket.receive(buf, sizeof buf, &from);
     if (n < 0) return;
     ++stats.received;
+    if (only_from && from.address != *only_from) {
+      ++stats.ignored;
+      continue;
+    }
     Message m;
     const std::size_t size = static_cast<std::size_t>(n);
     const DecodeResult r =
@@ -76,7 +81,7 @@ NetObserverFeed::NetObserverFeed(const Endpoint& bind, const Key& key, Clock clo
 void NetObserverFeed::poll() {
   const double now_s = clock_();
   drain(socket_, key_, filter_, stats_, now_s, PayloadType::kObserverPoints, -1,
-        [&](const Message& m) {
+        filter_source_ ? &only_from_ : nullptr, [&](const Message& m) {
           latest_ = m.points;
           latest_.stamp_s = now_s - m.capture_age_us * 1e-6;
         });
@@ -146,7 +151,7 @@ void NetPeerLink::publish(Status own) {
 
 void NetPeerLink::poll() {
   const double now_s = clock_();
-  drain(socket_, key_, filter_, stats_, now_s, PayloadType::kStatus, own_id_,
+  drain(socket_, key_, filter_, stats_, now_s, PayloadType::kStatus, own_id_, nullptr,
         [&](const Message& m) {
           PeerStatus p;
           p.robot_id = m.sender_id;

@@ -62,6 +62,11 @@ class NetObserverFeed : public ObserverFeed {
   ObserverPoints latest() override;
   /// Drains the socket without returning anything.
   void poll();
+  /// Ignores (and counts as ignored) datagrams from any other IPv4 address (host byte order).
+  void accept_only_from(std::uint32_t address) {
+    only_from_ = address;
+    filter_source_ = true;
+  }
   const LinkStats& stats() const { return stats_; }
   Endpoint local_endpoint() const { return socket_.local_endpoint(); }
 
@@ -72,6 +77,8 @@ class NetObserverFeed : public ObserverFeed {
   ReplayFilter filter_;
   LinkStats stats_;
   ObserverPoints latest_;
+  bool filter_source_ = false;
+  std::uint32_t only_from_ = 0;
 };
 
 /// The Observer host's sender: one datagram per frame to every destination.

@@ -1,0 +1,201 @@
+// coop-robot: runs the behaviours on a Khepera IV at real time. C++14.
+//
+// Loads a robot file, opens the robot (libkhepera), the Observer feed and the peer link (UDP),
+// and ticks coop::Controller at tick_hz with the monotonic clock until SIGINT/SIGTERM,
+// duration_s, or the watchdog. Transitions go to the log file as they happen.
+#include <chrono>
+#include <cstdio>
+#include <cstring>
+#include <fstream>
+#include <iomanip>
+#include <iostream>
+#include <memory>
+#include <sstream>
+#include <thread>
+
+#include "coop/behaviors/controller.hpp"
+#include "coop/khepera/khepera_robot.hpp"
+#include "coop/khepera/stop_signal.hpp"
+#include "coop/net/link.hpp"
+#include "robot_file.hpp"
+
+namespace {
+
+const char* kUsage =
+    "usage: coop-robot [--check] ROBOT_FILE\n"
+    "       coop-robot --help | --version\n"
+    "\n"
+    "Runs the cooperative box-pushing behaviours on this Khepera IV until SIGINT/SIGTERM\n"
+    "(or duration_s), then stops safely: wheels 0, idle mode, LEDs off, camera released.\n"
+    "A watchdog does the same if no control tick happens for 200 ms.\n"
+    "  --check   only validate ROBOT_FILE and its key file, then exit\n"
+    "Exit status: 0 normal stop, 1 runtime error, 2 bad robot file or usage, 3 watchdog.\n"
+    "See docs/khepera4.md for the robot-file keys.\n";
+
+#if COOP_KHEPERA_FAKE
+const char* kLibkhepera = "libkhepera TEST DOUBLE (tests/khepera/fake_libkhepera): not for a robot";
+#else
+const char* kLibkhepera = "libkhepera 2.1 (K-Team)";
+#endif
+
+// The robot's clock: monotonic seconds since the program started.
+class MonotonicClock {
+ public:
+  double operator()() const {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
+  }
+
+ private:
+  std::chrono::steady_clock::time_point start_ = std::chrono::steady_clock::now();
+};
+
+class Log {
+ public:
+  explicit Log(const std::string& path) : out_(path, std::ios::app) {
+    if (!out_) throw std::runtime_error(path + ": cannot open the log file");
+    out_ << std::fixed << std::setprecision(3);
+  }
+  template <typename T>
+  Log& operator<<(const T& v) {
+    out_ << v;
+    return *this;
+  }
+  void line(double t, const std::string& text) {
+    out_ << t << " " << text << "\n";
+    out_.flush();  // the robot may lose power at any moment
+  }
+
+ private:
+  std::ofstream out_;
+};
+
+std::string describe(const coop::net::LinkStats& s) {
+  std::ostringstream o;
+  o << "recv " << s.received << " ok " << s.accepted << " malformed " << s.malformed << " badkey "
+    << s.unauthenticated << " replayed " << s.replayed << " ignored " << s.ignored;
+  return o.str();
+}
+
+int run(const coop::RobotFile& rf) {
+  using namespace coop;
+  const net::Key key = net::load_key_file(rf.key_file);
+  MonotonicClock mono;
+  const net::Clock clock = mono;
+  Log log(rf.log_file);
+  log.line(clock(), "start robot " + std::to_string(rf.robot_id) + " with " + kLibkhepera);
+
+  std::vector<net::Endpoint> peers;
+  for (const std::string& p : rf.peers) peers.push_back(net::parse_endpoint(p));
+  net::NetObserverFeed feed(net::parse_endpoint(rf.observer_listen), key, clock);
+  if (!rf.observer_host.empty()) {
+    feed.accept_only_from(net::parse_endpoint(rf.observer_host + ":0").address);
+  }
+  net::NetPeerLink link(net::parse_endpoint(rf.peer_listen), peers, key, rf.robot_id, clock);
+
+  khepera::KheperaConfig config;
+  config.use_camera = rf.camera;
+  khepera::KheperaRobot robot(config, clock);
+  robot.led().set(rf.marker);
+  khepera::BatteryStatus battery;
+  if (robot.read_battery(&battery)) {
+    std::ostringstream b;
+    b << "battery " << battery.voltage_v << " V " << battery.remaining_percent << " %";
+    log.line(clock(), b.str());
+  }
+
+  Controller controller(rf.behavior, rf.robot_id, rf.seed, rf.initial_state);
+  Robot view = robot.view(rf.robot_id, &feed, &link);
+  const double period_s = 1.0 / rf.tick_hz;
+  std::size_t logged = 0;
+  double next_report_s = 0.0;
+  robot.control_tick(clock());
+  robot.start_watchdog_thread();
+  const auto t0 = std::chrono::steady_clock::now();
+  long tick = 0;
+  const char* reason = "signal";
+  for (;; ++tick) {
+    if (khepera::stop_requested()) break;
+    const double now_s = clock();
+    if (rf.duration_s > 0.0 && now_s >= rf.duration_s) {
+      reason = "duration reached";
+      break;
+    }
+    if (robot.watchdog_tripped()) {
+      log.line(now_s, "WATCHDOG: no control tick for 200 ms; robot stopped");
+      return 3;
+    }
+    robot.control_tick(now_s);
+    controller.tick(now_s, view);
+    const auto& tr = controller.transitions();
+    for (; logged < tr.size(); ++logged) {
+      log.line(tr[logged].time_s, std::string(to_string(tr[logged].from)) + " -> " +
+                                      to_string(tr[logged].to) + " (" + tr[logged].stimulus + ")");
+    }
+    if (now_s >= next_report_s) {
+      std::ostringstream r;
+      r << "state " << to_string(controller.state()) << " status " << to_string(controller.status())
+        << " observer age " << net::observer_age_s(feed.latest(), now_s) << " s ["
+        << describe(feed.stats()) << "] peers [" << describe(link.stats()) << "]";
+      log.line(now_s, r.str());
+      next_report_s = now_s + 1.0;
+    }
+    // Fixed-rate schedule: sleep to the next tick boundary, never accumulate drift.
+    std::this_thread::sleep_until(t0 + std::chrono::duration_cast<std::chrono::nanoseconds>(
+                                           std::chrono::duration<double>((tick + 1) * period_s)));
+  }
+  robot.safe_stop();
+  log.line(clock(),
+           std::string("safe stop (") + reason + ") after " + std::to_string(tick) + " ticks");
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  bool check_only = false;
+  std::string path;
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    if (a == "--help" || a == "-h") {
+      std::cout << kUsage << "Built with " << kLibkhepera << ".\n";
+      return 0;
+    } else if (a == "--version") {
+      std::cout << "coop-robot 0.1.0 (" << kLibkhepera << ")\n";
+      return 0;
+    } else if (a == "--check") {
+      check_only = true;
+    } else if (!a.empty() && a[0] == '-') {
+      std::cerr << "coop-robot: unknown option " << a << "\n" << kUsage;
+      return 2;
+    } else if (path.empty()) {
+      path = a;
+    } else {
+      std::cerr << "coop-robot: one robot file only\n" << kUsage;
+      return 2;
+    }
+  }
+  if (path.empty()) {
+    std::cerr << kUsage;
+    return 2;
+  }
+  coop::khepera::install_stop_handlers();
+  coop::RobotFile rf;
+  try {
+    rf = coop::load_robot_file(path);
+    coop::net::load_key_file(rf.key_file);
+    for (const std::string& p : rf.peers) coop::net::parse_endpoint(p);
+  } catch (const std::exception& e) {
+    std::cerr << "coop-robot: " << e.what() << "\n";
+    return 2;
+  }
+  if (check_only) {
+    std::cout << path << ": ok (robot " << rf.robot_id << ", " << rf.peers.size() << " peers)\n";
+    return 0;
+  }
+  try {
+    return run(rf);  // the robot's destructor stops it safely on every way out
+  } catch (const std::exception& e) {
+    std::cerr << "coop-robot: " << e.what() << "\n";
+    return 1;
+  }
+}
