@@ -8,10 +8,18 @@ packages=(
   libgtest-dev libgmock-dev libbenchmark-dev
   clang-14 libfuzzer-14-dev libclang-rt-14-dev
   libssl-dev libsodium-dev
+  libsodium-dev:armhf
   g++-arm-linux-gnueabihf qemu-user-static
   openssh-server openssh-client
   opencv-doc
 )
+
+SUDO=""
+[ "$(id -u)" -eq 0 ] || SUDO=sudo
+# The armhf cross build (tools/cross-test.sh) links Debian's armhf libsodium (multiarch).
+if ! dpkg --print-foreign-architectures | grep -qx armhf; then
+  $SUDO dpkg --add-architecture armhf
+fi
 
 missing=()
 for p in "${packages[@]}"; do
@@ -21,8 +29,6 @@ if [ ${#missing[@]} -eq 0 ]; then
   echo "install-deps: all ${#packages[@]} packages present"
   exit 0
 fi
-SUDO=""
-[ "$(id -u)" -eq 0 ] || SUDO=sudo
 echo "install-deps: installing ${missing[*]}"
 $SUDO apt-get update -qq
 DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}"
