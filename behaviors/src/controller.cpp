@@ -77,7 +77,7 @@ void Controller::tick(double now_s, Robot& robot) {
     ticked_ = true;
     const BehaviorState initial = state_;
     sense(now_s, robot);
-    enter(initial, "start", now_s, true);
+    enter(initial, "start", now_s);
     transitions_.clear();
   }
   last_tick_s_ = now_s;

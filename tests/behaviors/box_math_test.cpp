@@ -1,0 +1,78 @@
+// D1, D2, Δ, the push duration, the wrong-side test, the IR curve and the generator.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "coop/behaviors/box_math.hpp"
+#include "coop/platform/mock_robot.hpp"
+
+namespace coop {
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+
+TEST(BoxMath, MeasureBox) {
+  const ObserverPoints p = mock::make_points(0, 0, 30, 40, 0, 40, 1, 0.0);
+  const BoxMeasure m = measure_box(p);
+  ASSERT_TRUE(m.valid);
+  EXPECT_DOUBLE_EQ(m.d1_px, 40.0);
+  EXPECT_DOUBLE_EQ(m.d2_px, 30.0);
+  EXPECT_DOUBLE_EQ(m.delta_px, 10.0);
+  EXPECT_DOUBLE_EQ(m.mean_px(), 35.0);
+  ObserverPoints missing = p;
+  missing.goal.valid = false;
+  EXPECT_FALSE(measure_box(missing).valid);
+}
+
+TEST(BoxMath, PushDurationIsClampedAtBothEnds) {
+  BehaviorParams params;
+  params.push_gain_s_per_px = 0.01;
+  params.push_min_s = 4.0;
+  params.push_max_s = 6.0;
+  EXPECT_DOUBLE_EQ(push_duration_s(params, 500, 500), 5.0);   // inside: k·500
+  EXPECT_DOUBLE_EQ(push_duration_s(params, 100, 100), 4.0);   // below T_min
+  EXPECT_DOUBLE_EQ(push_duration_s(params, 900, 1100), 6.0);  // above T_max
+}
+
+TEST(BoxMath, WrongSideByTheBoxAxis) {
+  // Box along x at y = 300, goal above (y = 100).
+  const ObserverPoints p = mock::make_points(400, 300, 600, 300, 500, 100, 1, 0.0);
+  EXPECT_TRUE(robot_on_wrong_side(p, PixelPoint{450, 250, true}, 10.0));
+  EXPECT_FALSE(robot_on_wrong_side(p, PixelPoint{450, 350, true}, 10.0));
+  // Goal on the axis (the box points at it): nearer to the goal than the centroid is wrong.
+  const ObserverPoints q = mock::make_points(400, 300, 600, 300, 900, 300, 1, 0.0);
+  EXPECT_TRUE(robot_on_wrong_side(q, PixelPoint{700, 320, true}, 10.0));
+  EXPECT_FALSE(robot_on_wrong_side(q, PixelPoint{300, 320, true}, 10.0));
+}
+
+TEST(BoxMath, Angles) {
+  EXPECT_NEAR(image_angle_rad(PixelPoint{0, 0, true}, PixelPoint{0, 10, true}), kPi / 2, 1e-12);
+  EXPECT_NEAR(wrap_angle_rad(3 * kPi / 2), -kPi / 2, 1e-12);
+  EXPECT_NEAR(wrap_angle_rad(-3 * kPi / 2), kPi / 2, 1e-12);
+  EXPECT_NEAR(wrap_angle_rad(kPi), kPi, 1e-12);
+}
+
+TEST(BoxMath, IrCurveFollowsTheManual) {
+  EXPECT_DOUBLE_EQ(ir_value_at_distance(0.0), 1020.0);
+  EXPECT_DOUBLE_EQ(ir_value_at_distance(0.05), 493.0);
+  EXPECT_DOUBLE_EQ(ir_value_at_distance(0.10), 199.0);
+  EXPECT_DOUBLE_EQ(ir_value_at_distance(0.055), 0.5 * (493.0 + 381.0));
+  EXPECT_DOUBLE_EQ(ir_value_at_distance(1.0), 112.0);
+}
+
+TEST(BoxMath, SplitMix64KnownSequence) {
+  // Reference values of splitmix64 seeded with 0.
+  SplitMix64 rng(0);
+  EXPECT_EQ(rng.next(), 0xE220A8397B1DCDAFULL);
+  EXPECT_EQ(rng.next(), 0x6E789E6AA1B965F4ULL);
+  SplitMix64 a(42), b(42);
+  for (int i = 0; i < 100; ++i) {
+    const double u = a.uniform();
+    EXPECT_EQ(u, b.uniform());
+    EXPECT_GE(u, 0.0);
+    EXPECT_LT(u, 1.0);
+  }
+}
+
+}  // namespace
+}  // namespace coop

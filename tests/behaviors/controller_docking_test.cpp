@@ -1,0 +1,239 @@
+// APPROACH, REPOSITION, READY TO PUSH, BACKOFF, JERK and STOPPED through the mock robot.
+#include <gtest/gtest.h>
+
+#include <string>
+
+#include "rig.hpp"
+
+namespace coop {
+namespace {
+
+using test::Rig;
+
+TEST(Approach, RedOnTheLeftRaisesTheRightWheel) {
+  Rig rig;
+  rig.robot.set_frame(test::red_patch_frame(0, 40));
+  rig.start(BehaviorState::kApproach);
+  rig.run_for(0.2);
+  ASSERT_EQ(rig.state(), BehaviorState::kApproach);
+  const mock::WheelCommand w = rig.robot.wheels();
+  EXPECT_GT(w.right_mps, w.left_mps);
+  EXPECT_GT(w.right_mps, rig.params.cruise_speed_mps);
+}
+
+TEST(Approach, RedOnTheRightRaisesTheLeftWheel) {
+  Rig rig;
+  rig.robot.set_frame(test::red_patch_frame(150, 192));
+  rig.start(BehaviorState::kApproach);
+  rig.run_for(0.2);
+  const mock::WheelCommand w = rig.robot.wheels();
+  EXPECT_GT(w.left_mps, w.right_mps);
+  EXPECT_GT(w.left_mps, rig.params.cruise_speed_mps);
+}
+
+TEST(Approach, RedAheadDrivesStraight) {
+  Rig rig;
+  rig.robot.set_frame(test::red_patch_frame(86, 106));
+  rig.start(BehaviorState::kApproach);
+  rig.run_for(0.2);
+  const mock::WheelCommand w = rig.robot.wheels();
+  EXPECT_NEAR(w.left_mps, w.right_mps, 1e-9);
+  EXPECT_NEAR(w.left_mps, rig.params.cruise_speed_mps, 1e-9);
+}
+
+TEST(Approach, FrontIrHandsOverToReposition) {
+  Rig rig;
+  rig.robot.set_frame(test::red_patch_frame(86, 106));
+  rig.start(BehaviorState::kApproach);
+  rig.run_for(0.5);
+  rig.robot.set_front_ir(150, static_cast<int>(rig.params.min_ir_threshold) + 1, 150);
+  rig.tick();
+  EXPECT_EQ(rig.state(), BehaviorState::kReposition);
+  EXPECT_EQ(rig.last_transition().from, BehaviorState::kApproach);
+}
+
+TEST(Approach, LostRedGoesBackToSearchAfterTheGrace) {
+  Rig rig;
+  rig.robot.set_frame(test::red_patch_frame(86, 106));
+  rig.start(BehaviorState::kApproach);
+  rig.run_for(0.5);
+  rig.robot.set_frame(mock::solid_frame(test::kEyeW, test::kEyeH, test::grey()));
+  rig.run_for(rig.params.red_lost_s * 0.5);
+  EXPECT_EQ(rig.state(), BehaviorState::kApproach);  // one missing frame is not a loss
+  EXPECT_TRUE(rig.run_until_state(BehaviorState::kSearch, rig.params.red_lost_s));
+  EXPECT_EQ(rig.last_transition().stimulus, "red lost");
+}
+
+TEST(Approach, TimeoutBacksOff) {
+  Rig rig;
+  rig.params.approach_timeout_s = 2.0;
+  rig.robot.set_frame(test::red_patch_frame(86, 106));
+  rig.start(BehaviorState::kApproach);
+  EXPECT_TRUE(rig.run_until_state(BehaviorState::kBackoff, 2.2));
+  EXPECT_EQ(rig.last_transition().stimulus, "approach timeout");
+  EXPECT_GE(rig.last_transition().time_s, 2.0);
+}
+
+TEST(Reposition, DockedSquareIsReadyToPush) {
+  Rig rig;
+  rig.robot.set_front_ir(300, 600, 310);
+  rig.start(BehaviorState::kReposition);
+  rig.run_for(0.3);
+  EXPECT_EQ(rig.state(), BehaviorState::kReposition);
+  // Creeping forward while the front reading is below the contact threshold.
+  EXPECT_NEAR(rig.robot.wheels().left_mps, rig.params.creep_speed_mps, 1e-12);
+  EXPECT_NEAR(rig.robot.wheels().right_mps, rig.params.creep_speed_mps, 1e-12);
+  test::set_docked(rig.robot);
+  rig.tick();
+  EXPECT_EQ(rig.state(), BehaviorState::kReadyToPush);
+}
+
+TEST(Reposition, JerksTowardsTheNearerSide) {
+  Rig rig;
+  rig.robot.set_front_ir(1000, 950, 700);  // the left side is nearer
+  rig.start(BehaviorState::kReposition);
+  rig.tick();
+  rig.tick();
+  EXPECT_EQ(rig.state(), BehaviorState::kReposition);
+  mock::WheelCommand w = rig.robot.wheels();
+  EXPECT_LT(w.left_mps, 0.0);  // turn left in place
+  EXPECT_GT(w.right_mps, 0.0);
+  rig.robot.set_front_ir(700, 950, 1000);  // now the right side is nearer
+  rig.run_for(rig.params.reposition_pulse_s + 0.1);
+  w = rig.robot.wheels();
+  EXPECT_GT(w.left_mps, 0.0);
+  EXPECT_LT(w.right_mps, 0.0);
+  EXPECT_EQ(rig.state(), BehaviorState::kReposition);
+}
+
+TEST(Reposition, TimeoutBacksOff) {
+  Rig rig;
+  rig.params.reposition_timeout_s = 1.0;
+  rig.robot.set_front_ir(1000, 950, 700);
+  rig.start(BehaviorState::kReposition);
+  EXPECT_TRUE(rig.run_until_state(BehaviorState::kBackoff, 1.2));
+  EXPECT_EQ(rig.last_transition().stimulus, "reposition timeout");
+}
+
+TEST(ReadyToPush, InvalidObserverPointsWait) {
+  Rig rig;
+  test::set_docked(rig.robot);
+  rig.robot.observer().marker_b.valid = false;
+  rig.start(BehaviorState::kReadyToPush);
+  rig.run_for(1.0);
+  EXPECT_EQ(rig.state(), BehaviorState::kReadyToPush);
+  EXPECT_EQ(rig.robot.wheels().left_mps, 0.0);
+  rig.robot.observer().marker_b.valid = true;
+  rig.tick();
+  EXPECT_EQ(rig.state(), BehaviorState::kCooperativePush);  // Δ = 0 with the rig's points
+}
+
+TEST(ReadyToPush, NotDockedRepositions) {
+  Rig rig;
+  rig.robot.set_front_ir(500, 700, 300);
+  rig.start(BehaviorState::kReadyToPush);
+  rig.tick();
+  EXPECT_EQ(rig.state(), BehaviorState::kReposition);
+}
+
+TEST(Backoff, ReversesTheBackoffDistance) {
+  Rig rig;
+  rig.start(BehaviorState::kBackoff);
+  double reversed_m = 0.0;
+  while (rig.state() == BehaviorState::kBackoff && rig.now_s < 5.0) {
+    rig.tick();
+    const mock::WheelCommand w = rig.robot.wheels();
+    reversed_m -= 0.5 * (w.left_mps + w.right_mps) * rig.dt_s;
+  }
+  EXPECT_NEAR(reversed_m, rig.params.backoff_distance_m, rig.params.cruise_speed_mps * rig.dt_s);
+  EXPECT_EQ(rig.state(), BehaviorState::kSearch);  // nothing red in view
+}
+
+TEST(Backoff, ThreeInARowLeadToJerk) {
+  Rig rig;
+  rig.params.approach_timeout_s = 1.0;
+  rig.robot.set_frame(test::red_patch_frame(86, 106));  // red seen, but the box never reached
+  rig.start(BehaviorState::kApproach);
+  ASSERT_TRUE(rig.run_until_state(BehaviorState::kJerk, 20.0));
+  std::vector<BehaviorState> seen;
+  for (const Transition& t : rig.controller->transitions()) seen.push_back(t.to);
+  const std::vector<BehaviorState> expected = {BehaviorState::kBackoff, BehaviorState::kApproach,
+                                               BehaviorState::kBackoff, BehaviorState::kApproach,
+                                               BehaviorState::kBackoff, BehaviorState::kJerk};
+  EXPECT_EQ(seen, expected);
+  // JERK: alternating pulses, then a BACKOFF.
+  std::vector<double> right;
+  while (rig.state() == BehaviorState::kJerk) {
+    rig.tick();
+    right.push_back(rig.robot.wheels().right_mps);
+  }
+  EXPECT_EQ(rig.state(), BehaviorState::kBackoff);
+  int sign_changes = 0;
+  for (std::size_t i = 1; i < right.size(); ++i) {
+    if (right[i] * right[i - 1] < 0.0) ++sign_changes;
+  }
+  EXPECT_GE(sign_changes, rig.params.jerk_pulses - 2);
+  EXPECT_EQ(rig.controller->backoff_streak(), 1);  // the post-jerk backoff starts a new count
+}
+
+TEST(Backoff, DockingResetsTheStreak) {
+  Rig rig;
+  rig.robot.set_frame(test::red_patch_frame(86, 106));
+  rig.start(BehaviorState::kBackoff);
+  rig.tick();
+  EXPECT_EQ(rig.controller->backoff_streak(), 1);
+  ASSERT_TRUE(rig.run_until_state(BehaviorState::kApproach, 2.0));
+  test::set_docked(rig.robot);
+  ASSERT_TRUE(rig.run_until_state(BehaviorState::kReadyToPush, 2.0));
+  EXPECT_EQ(rig.controller->backoff_streak(), 0);
+}
+
+TEST(Stopped, StaleObserverStopsAndFreshResumes) {
+  Rig rig;
+  rig.robot.set_frame(test::red_patch_frame(86, 106));
+  rig.start(BehaviorState::kApproach);
+  rig.run_for(0.5);
+  ASSERT_GT(rig.robot.wheels().left_mps, 0.0);
+  rig.observer_live = false;  // the Observer stops publishing
+  rig.run_for(rig.params.observer_max_age_s - 0.2);
+  EXPECT_EQ(rig.state(), BehaviorState::kApproach);
+  ASSERT_TRUE(rig.run_until_state(BehaviorState::kStopped, 0.5));
+  rig.tick();
+  EXPECT_EQ(rig.robot.wheels().left_mps, 0.0);
+  EXPECT_EQ(rig.robot.wheels().right_mps, 0.0);
+  EXPECT_EQ(rig.controller->status(), Status::kInactive);
+  rig.run_for(2.0);
+  EXPECT_EQ(rig.state(), BehaviorState::kStopped);
+  rig.observer_live = true;
+  rig.tick();
+  EXPECT_EQ(rig.state(), BehaviorState::kApproach);
+  EXPECT_EQ(rig.last_transition().stimulus, "observer fresh");
+  rig.tick();
+  EXPECT_GT(rig.robot.wheels().left_mps, 0.0);
+}
+
+TEST(Stopped, NoObserverYetStops) {
+  Rig rig;
+  rig.observer_live = false;
+  rig.robot.observer().seq = 0;
+  rig.start(BehaviorState::kSearch);
+  rig.tick();
+  EXPECT_EQ(rig.state(), BehaviorState::kStopped);
+  EXPECT_EQ(rig.robot.wheels().left_mps, 0.0);
+}
+
+TEST(Controller, TimeInStateAddsUpToTheElapsedTime) {
+  Rig rig;
+  rig.params.approach_timeout_s = 1.0;
+  rig.robot.set_frame(test::red_patch_frame(86, 106));
+  rig.start(BehaviorState::kApproach);
+  rig.run_for(5.0);
+  double total = 0.0;
+  for (double t : rig.controller->time_in_state_s()) total += t;
+  EXPECT_NEAR(total, 5.0 - rig.dt_s, 1e-9);
+  EXPECT_GT(rig.controller->time_in_state_s()[static_cast<int>(BehaviorState::kApproach)], 1.0);
+  EXPECT_GT(rig.controller->time_in_state_s()[static_cast<int>(BehaviorState::kBackoff)], 0.3);
+}
+
+}  // namespace
+}  // namespace coop
