@@ -1,0 +1,58 @@
+# The lab's common furniture, shared by both arenas: the cardboard box with its red patches,
+# the green goal, the Khepera IV's eye, the Observer's C920 webcam intrinsics and colour
+# thresholds, and the simulation rates. An arena file extends this and adds the arena, the
+# floor's peculiarities, the camera's pose and default placements.
+floor:
+  box_mu: 0.35        # cardboard on worn lab floor (to be calibrated)
+  robot_mu: 0.6
+  colour: [150, 140, 125]
+
+box:
+  length_m: 0.838     # 33 in
+  width_m: 0.112      # 4.4 in
+  height_m: 0.183     # 7.2 in
+  mass_kg: 0.35       # light cardboard (calibration parameter)
+  robot_contact_mu: 0.5
+  colour: [176, 140, 96]
+  markers:
+    kind: patch
+    size_m: 0.114     # 4.5 in
+    inset_m: 0.07
+    on_top: true
+    on_sides: true
+    colour: [200, 20, 25]
+
+goal:
+  size_x_m: 0.180     # 7.1 in
+  size_y_m: 0.173     # 6.8 in
+  height_m: 0.15
+  colour: [40, 220, 60]
+  solid: true
+
+overhead:
+  intrinsics:
+    width_px: 1920
+    height_px: 1080
+    hfov_deg: 70      # Logitech C920 (about 78° diagonal)
+    distortion: {k1: 0.05, k2: -0.02, p1: 0.0, p2: 0.0, k3: 0.0}
+  noise_sd: 2.0
+  blur_sigma_px: 0.0
+  rate_hz: 10
+
+eye:
+  width_px: 192
+  height_px: 144
+  hfov_deg: 94        # pinhole figure of the MT9V034 with f = 2.1 mm (K-Team quotes 131°)
+  height_m: 0.025
+  near_m: 0.012
+  rate_hz: 10
+
+observer:
+  red: {h_min: 170, h_max: 10, s_min: 120, s_max: 255, v_min: 70, v_max: 255}
+  green: {h_min: 45, h_max: 85, s_min: 120, s_max: 255, v_min: 70, v_max: 255}
+  min_blob_area_px: 30
+  rate_hz: 10
+
+timing:
+  physics_hz: 100
+  control_hz: 20

@@ -1,0 +1,8 @@
+# Parameter study (SPEC §6): Δτ = 20 px in Experiment A's setup (compare study_dtau40.yaml).
+extends: exp_a.yaml
+
+behavior:
+  d1d2_threshold_px: 20
+
+experiment:
+  name: study_dtau20

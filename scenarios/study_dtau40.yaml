@@ -1,0 +1,8 @@
+# Parameter study (SPEC §6): Δτ = 40 px in Experiment A's setup (compare study_dtau20.yaml).
+extends: exp_a.yaml
+
+behavior:
+  d1d2_threshold_px: 40
+
+experiment:
+  name: study_dtau40

@@ -1,0 +1,175 @@
+// Checks across fields, after every value has been read and range-checked on its own.
+#include <cmath>
+#include <sstream>
+#include <string>
+
+#include "coop/scenario/camera_model.hpp"
+#include "decode.hpp"
+#include "reader.hpp"
+
+namespace coop::sim::detail {
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+
+std::string fmt(double v) {
+  std::ostringstream out;
+  out.precision(4);
+  out << v;
+  return out.str();
+}
+
+struct Checker {
+  const Scenario& s;
+  const Node& root;
+
+  [[noreturn]] void error(const std::string& key_path, const std::string& message) const {
+    fail(locate(root, key_path), key_path, message);
+  }
+
+  void inside_arena(const std::string& key_path, double x, double y) const {
+    const double w = s.arena.width_m, l = s.arena.length_m;
+    if (x < 0.0 || x > w || y < 0.0 || y > l) {
+      error(key_path, "(" + fmt(x) + ", " + fmt(y) + ") m lies outside the arena [0, " + fmt(w) +
+                          "] × [0, " + fmt(l) + "] m");
+    }
+  }
+
+  void range_inside(const std::string& key_path, const std::optional<Range>& range,
+                    double extent) const {
+    if (range && (range->min < 0.0 || range->max > extent)) {
+      error(key_path, "range [" + fmt(range->min) + ", " + fmt(range->max) +
+                          "] m reaches outside the arena [0, " + fmt(extent) + "] m");
+    }
+  }
+
+  void placement() const {
+    inside_arena("box.pose", s.box.pose.x, s.box.pose.y);
+    inside_arena("goal.pose", s.goal.pose.x, s.goal.pose.y);
+    for (std::size_t i = 0; i < s.robots.size(); ++i) {
+      inside_arena("robots." + std::to_string(i) + ".pose", s.robots[i].pose.x, s.robots[i].pose.y);
+    }
+    for (std::size_t i = 0; i < s.floor.patches.size(); ++i) {
+      const Rect& a = s.floor.patches[i].area;
+      if (a.x_min >= a.x_max || a.y_min >= a.y_max) {
+        error("floor.patches." + std::to_string(i) + ".area",
+              "needs x_min_m < x_max_m and y_min_m < y_max_m");
+      }
+    }
+    for (std::size_t i = 0; i < s.floor.bumps.size(); ++i) {
+      inside_arena("floor.bumps." + std::to_string(i) + ".centre", s.floor.bumps[i].centre.x,
+                   s.floor.bumps[i].centre.y);
+    }
+    const Randomisation& r = s.experiment.randomise;
+    range_inside("experiment.randomise.box_x_m", r.box_x, s.arena.width_m);
+    range_inside("experiment.randomise.box_y_m", r.box_y, s.arena.length_m);
+    range_inside("experiment.randomise.goal_x_m", r.goal_x, s.arena.width_m);
+    range_inside("experiment.randomise.goal_y_m", r.goal_y, s.arena.length_m);
+    range_inside("experiment.randomise.robot_x_m", r.robot_x, s.arena.width_m);
+    range_inside("experiment.randomise.robot_y_m", r.robot_y, s.arena.length_m);
+    if (s.box.markers.kind == MarkerKind::kPatch && 2.0 * s.box.markers.inset_m > s.box.length_m) {
+      error("box.markers.inset_m", "patches inset beyond the box's middle");
+    }
+  }
+
+  void timing() const {
+    if (s.timing.control_hz > s.timing.physics_hz) {
+      error("timing.control_hz", "control rate " + fmt(s.timing.control_hz) +
+                                     " Hz exceeds the physics rate " + fmt(s.timing.physics_hz) +
+                                     " Hz");
+    }
+  }
+
+  void intrinsics() const {
+    const Intrinsics& in = s.overhead.intrinsics;
+    const std::string p = "overhead.intrinsics.";
+    if (in.fx_px <= 0.0) {
+      if (in.fy_px > 0.0) error(p + "fy_px", "fy_px given without fx_px");
+      return;
+    }
+    if (in.fy_px <= 0.0) error(p + "fy_px", "fx_px is given, so fy_px must be > 0 too");
+    if (!(in.cx_px > 0.0 && in.cx_px < in.width_px)) {
+      error(p + "cx_px", "fx_px is given, so cx_px must lie inside the image (0, width_px)");
+    }
+    if (!(in.cy_px > 0.0 && in.cy_px < in.height_px)) {
+      error(p + "cy_px", "fx_px is given, so cy_px must lie inside the image (0, height_px)");
+    }
+    const double hfov_deg = 2.0 * std::atan(0.5 * in.width_px / in.fx_px) * 180.0 / kPi;
+    if (!(hfov_deg > 1.0 && hfov_deg < 179.0)) {
+      error(p + "fx_px", "gives a horizontal FOV of " + fmt(hfov_deg) + "°, outside (1°, 179°)");
+    }
+  }
+
+  // Rendering undistorted and remapping needs, for every output pixel, the undistorted radius
+  // whose distorted radius it is: r_d(r) = r(1 + k1 r² + k2 r⁴ + k3 r⁶) must increase strictly
+  // from the centre out to the radius of the farthest image corner.
+  void distortion() const {
+    const Intrinsics& in = s.overhead.intrinsics;
+    const Distortion& d = in.distortion;
+    const PinholeIntrinsics k = resolve_intrinsics(in);
+    double corner = 0.0;
+    for (double u : {0.0, static_cast<double>(in.width_px)}) {
+      for (double v : {0.0, static_cast<double>(in.height_px)}) {
+        corner = std::max(corner, std::hypot((u - k.cx_px) / k.fx_px, (v - k.cy_px) / k.fy_px));
+      }
+    }
+    const double search = std::max(3.0, 10.0 * corner);
+    const double r_fold = radial_monotonic_limit(d, search);
+    const double s2 = r_fold * r_fold;
+    const double reach = r_fold * (1.0 + s2 * (d.k1 + s2 * (d.k2 + s2 * d.k3)));
+    if (reach >= corner) return;
+    // Blame the coefficient that pulls the slope down most where it stops increasing.
+    const double terms[3] = {3.0 * d.k1 * s2, 5.0 * d.k2 * s2 * s2, 7.0 * d.k3 * s2 * s2 * s2};
+    const char* names[3] = {"k1", "k2", "k3"};
+    int worst = 0;
+    for (int i = 1; i < 3; ++i) {
+      if (terms[i] < terms[worst]) worst = i;
+    }
+    error("overhead.intrinsics.distortion." + std::string(names[worst]),
+          "the lens distortion folds the image: r(1 + k1 r² + k2 r⁴ + k3 r⁶) stops increasing at "
+          "r = " +
+              fmt(r_fold) + " (reaching " + fmt(reach) + "), but the image corners need " +
+              fmt(corner));
+  }
+
+  void overhead_view() const {
+    const OverheadCameraConfig& cam = s.overhead;
+    const Vec3 &c = cam.position, &t = cam.look_at;
+    if (std::hypot(t.x - c.x, t.y - c.y, t.z - c.z) < 1e-6) {
+      error("overhead.look_at", "must differ from overhead.position");
+    }
+    // A 5 × 5 grid over the floor, corners and centre included.
+    int in_front = 0, in_image = 0;
+    for (int i = 0; i <= 4; ++i) {
+      for (int j = 0; j <= 4; ++j) {
+        const Vec3 p{s.arena.width_m * i / 4.0, s.arena.length_m * j / 4.0, 0.0};
+        const auto pixel = project_to_image(cam, p);
+        if (!pixel) continue;
+        ++in_front;
+        if (inside_image(cam.intrinsics, *pixel)) ++in_image;
+      }
+    }
+    const std::string where = "the overhead camera at (" + fmt(c.x) + ", " + fmt(c.y) + ", " +
+                              fmt(c.z) + ") m looking at (" + fmt(t.x) + ", " + fmt(t.y) + ", " +
+                              fmt(t.z) + ") m";
+    if (in_front == 0) error("overhead.look_at", where + " faces away from the whole arena floor");
+    if (in_image == 0) {
+      error("overhead.look_at", where +
+                                    " sees none of the arena floor (no corner, edge point or "
+                                    "centre lands in the image)");
+    }
+  }
+};
+
+}  // namespace
+
+void check_scenario(const Scenario& scenario, const Node& root) {
+  const Checker check{scenario, root};
+  check.placement();
+  check.timing();
+  check.intrinsics();
+  check.distortion();
+  check.overhead_view();
+}
+
+}  // namespace coop::sim::detail

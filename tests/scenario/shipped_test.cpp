@@ -1,0 +1,128 @@
+// Every shipped scenario file loads, and each experiment has the SPEC §6 setup.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+
+#include "coop/scenario/camera_model.hpp"
+#include "coop/sim/scenario_loader.hpp"
+
+namespace coop::sim {
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+
+double distance(const Pose2& a, const Pose2& b) {
+  return std::hypot(a.x - b.x, a.y - b.y);
+}
+
+TEST(ShippedScenarios, EveryFileLoads) {
+  int count = 0;
+  for (const auto& entry : std::filesystem::directory_iterator("scenarios")) {
+    if (entry.path().extension() != ".yaml") continue;
+    SCOPED_TRACE(entry.path().string());
+    EXPECT_NO_THROW(load_scenario(entry.path().string()));
+    ++count;
+  }
+  EXPECT_GE(count, 12);
+}
+
+// The whole floor of each arena is in the Observer's image (a 9 × 9 grid, with a margin).
+TEST(ShippedScenarios, WholeFloorInView) {
+  for (const char* file : {"scenarios/arena1.yaml", "scenarios/arena2.yaml"}) {
+    SCOPED_TRACE(file);
+    const Scenario s = load_scenario(file);
+    for (int i = 0; i <= 8; ++i) {
+      for (int j = 0; j <= 8; ++j) {
+        const Vec3 p{s.arena.width_m * i / 8.0, s.arena.length_m * j / 8.0, 0.0};
+        const auto px = project_to_image(s.overhead, p);
+        ASSERT_TRUE(px.has_value());
+        EXPECT_GT((*px)[0], 20.0);
+        EXPECT_LT((*px)[0], s.overhead.intrinsics.width_px - 20.0);
+        EXPECT_GT((*px)[1], 20.0);
+        EXPECT_LT((*px)[1], s.overhead.intrinsics.height_px - 20.0);
+      }
+    }
+  }
+}
+
+// Arena 2's far end is strongly foreshortened: a metre there spans far fewer pixels than near.
+TEST(ShippedScenarios, Arena2FarEndForeshortened) {
+  const Scenario s = load_scenario("scenarios/arena2.yaml");
+  const double y = s.arena.length_m / 2;
+  const auto near0 = *project_to_image(s.overhead, {0.0, y, 0.0});
+  const auto near1 = *project_to_image(s.overhead, {1.0, y, 0.0});
+  const auto far0 = *project_to_image(s.overhead, {s.arena.width_m - 1.0, y, 0.0});
+  const auto far1 = *project_to_image(s.overhead, {s.arena.width_m, y, 0.0});
+  EXPECT_GT(std::abs(near1[1] - near0[1]), 4.0 * std::abs(far1[1] - far0[1]));
+}
+
+TEST(ShippedScenarios, ArenaDimensions) {
+  const Scenario a1 = load_scenario("scenarios/arena1.yaml");
+  EXPECT_DOUBLE_EQ(a1.arena.width_m, 3.658);
+  EXPECT_DOUBLE_EQ(a1.arena.length_m, 3.353);
+  EXPECT_DOUBLE_EQ(a1.overhead.position.z, 2.90);
+  EXPECT_EQ(a1.overhead.intrinsics.width_px, 1920);
+  EXPECT_NEAR(a1.overhead.intrinsics.hfov_rad, 70.0 * kPi / 180.0, 1e-12);
+  const Scenario a2 = load_scenario("scenarios/arena2.yaml");
+  EXPECT_DOUBLE_EQ(a2.arena.width_m, 6.706);
+  EXPECT_DOUBLE_EQ(a2.arena.length_m, 2.438);
+  EXPECT_DOUBLE_EQ(a2.box.length_m, 0.838);  // from lab.yaml
+}
+
+TEST(ShippedScenarios, ExperimentSetups) {
+  const Scenario a = load_scenario("scenarios/exp_a.yaml");
+  EXPECT_EQ(a.experiment.trials, 20);
+  EXPECT_EQ(a.experiment.stop.kind, StopKind::kBoxTouchesGoal);
+  EXPECT_NEAR(distance(a.box.pose, a.goal.pose), 3.05, 0.1);
+  EXPECT_EQ(a.robots.size(), 2u);
+  EXPECT_TRUE(a.experiment.randomise.dock_robots_behind_box);
+
+  const Scenario b = load_scenario("scenarios/exp_b.yaml");
+  EXPECT_EQ(b.experiment.trials, 20);
+  EXPECT_EQ(b.experiment.stop.kind, StopKind::kCentroidWithinPx);
+  EXPECT_DOUBLE_EQ(b.experiment.stop.within_px, 160.0);
+  EXPECT_TRUE(b.experiment.stop.or_touches);
+  EXPECT_NEAR(distance(b.box.pose, b.goal.pose), 3.66, 0.05);
+
+  const Scenario c = load_scenario("scenarios/exp_c.yaml");
+  EXPECT_EQ(c.arena.name, "arena2");
+  EXPECT_EQ(c.box.markers.kind, MarkerKind::kCube);
+  EXPECT_EQ(c.experiment.trials, 10);
+  EXPECT_DOUBLE_EQ(c.experiment.stop.within_px, 40.0);
+
+  const Scenario d = load_scenario("scenarios/exp_d.yaml");
+  EXPECT_EQ(d.experiment.trials, 15);
+  ASSERT_TRUE(d.experiment.randomise.box_theta.has_value());
+  EXPECT_NEAR(d.experiment.randomise.box_theta->max, kPi / 4, 1e-12);
+  EXPECT_TRUE(d.experiment.randomise.goal_x.has_value());
+
+  const Scenario e = load_scenario("scenarios/exp_e.yaml");
+  EXPECT_EQ(e.experiment.trials, 15);
+  EXPECT_EQ(e.robots.size(), 1u);
+  EXPECT_EQ(e.experiment.stop.kind, StopKind::kRobotDocked);
+  EXPECT_TRUE(e.experiment.randomise.robot_theta.has_value());
+  EXPECT_EQ(e.observer.robot_colours.size(), 1u);
+}
+
+// The study files differ from their base only in the parameter studied.
+TEST(ShippedScenarios, StudiesChangeOneParameter) {
+  const Scenario a = load_scenario("scenarios/exp_a.yaml");
+  const Scenario d20 = load_scenario("scenarios/study_dtau20.yaml");
+  const Scenario d40 = load_scenario("scenarios/study_dtau40.yaml");
+  EXPECT_DOUBLE_EQ(d20.behavior.d1d2_threshold_px, 20.0);
+  EXPECT_DOUBLE_EQ(d40.behavior.d1d2_threshold_px, 40.0);
+  EXPECT_DOUBLE_EQ(d20.behavior.push_max_s, a.behavior.push_max_s);
+  EXPECT_EQ(d20.experiment.trials, a.experiment.trials);
+
+  const Scenario t46 = load_scenario("scenarios/study_t46.yaml");
+  const Scenario t58 = load_scenario("scenarios/study_t58.yaml");
+  EXPECT_DOUBLE_EQ(t46.behavior.push_min_s, 4.0);
+  EXPECT_DOUBLE_EQ(t46.behavior.push_max_s, 6.0);
+  EXPECT_DOUBLE_EQ(t58.behavior.push_min_s, 5.0);
+  EXPECT_DOUBLE_EQ(t58.behavior.push_max_s, 8.0);
+  EXPECT_EQ(t58.box.markers.kind, MarkerKind::kCube);
+}
+
+}  // namespace
+}  // namespace coop::sim
