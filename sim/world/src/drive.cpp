@@ -35,30 +35,34 @@ void World::Impl::drive_robot(RobotState& r) {
   r.wheel_r = r.ramp_r * (1.0 + r.noise_r);
 
   b2Body* body = r.body;
-  const float angle = body->GetAngle();
-  const b2Vec2 fwd(std::cos(angle), std::sin(angle));
+  const b2Vec2 fwd = body->GetTransform().q.GetXAxis();
   const b2Vec2 left(-fwd.y, fwd.x);
   const b2Vec2 vel = body->GetLinearVelocity();
   const double v_fwd = b2Dot(vel, fwd), v_lat = b2Dot(vel, left);
   const double omega = body->GetAngularVelocity();
   const double mass = body->GetMass(), inertia = body->GetInertia(), B = m.wheel_base_m;
 
-  // Forces that would reach the wheel speeds in one step, bounded per wheel by the motor and
-  // by tyre grip; scaled together so that a saturated drive keeps its turn/forward mix.
+  // Motor control: a proportional part that would reach the wheel speeds in one step, plus an
+  // integral part that takes up a steady load (a pushed box) so the speed does not sag under
+  // it, like the Khepera's wheel PID. Bounded per wheel by the motor and by tyre grip, scaled
+  // together so that a saturated drive keeps its turn/forward mix.
   const double force = mass * ((r.wheel_l + r.wheel_r) / 2 - v_fwd) / dt;
   const double torque = inertia * ((r.wheel_r - r.wheel_l) / B - omega) / dt;
-  double f_l = force / 2 - torque / B, f_r = force / 2 + torque / B;
+  const double p_l = force / 2 - torque / B, p_r = force / 2 + torque / B;
   const double grip_n = sc.floor.robot_mu * mass * kGravity_mps2;
   const double f_max = std::min(m.max_drive_force_n, grip_n / 2);
+  r.integral_l = r.ramp_l == 0.0 ? 0.0 : clamp_abs(r.integral_l + kDriveIntegralGain * p_l, f_max);
+  r.integral_r = r.ramp_r == 0.0 ? 0.0 : clamp_abs(r.integral_r + kDriveIntegralGain * p_r, f_max);
+  double f_l = p_l + r.integral_l, f_r = p_r + r.integral_r;
   const double biggest = std::max(std::abs(f_l), std::abs(f_r));
   if (biggest > f_max) {
     f_l *= f_max / biggest;
     f_r *= f_max / biggest;
   }
-  const b2Vec2 p_l = body->GetWorldPoint(b2Vec2(0.0f, static_cast<float>(B / 2)));
-  const b2Vec2 p_r = body->GetWorldPoint(b2Vec2(0.0f, static_cast<float>(-B / 2)));
-  body->ApplyForce(static_cast<float>(f_l) * fwd, p_l, true);
-  body->ApplyForce(static_cast<float>(f_r) * fwd, p_r, true);
+  const b2Vec2 at_l = body->GetWorldPoint(b2Vec2(0.0f, static_cast<float>(B / 2)));
+  const b2Vec2 at_r = body->GetWorldPoint(b2Vec2(0.0f, static_cast<float>(-B / 2)));
+  body->ApplyForce(static_cast<float>(f_l) * fwd, at_l, true);
+  body->ApplyForce(static_cast<float>(f_r) * fwd, at_r, true);
   // The tyres do not slip sideways unless pushed harder than their grip.
   const double f_lat = clamp_abs(-mass * v_lat / dt, grip_n);
   body->ApplyForceToCenter(static_cast<float>(f_lat) * left, true);

@@ -2,6 +2,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <vector>
 
 #include "world_impl.hpp"
 
@@ -35,26 +36,18 @@ constexpr std::array<double, IrReadings::kCount> kIrAngles_rad = {
     2.356194490192345,   1.5707963267948966,  0.7853981633974483, 0.0,
     -0.7853981633974483, -1.5707963267948966, -2.356194490192345, 3.141592653589793};
 
-/// Nearest hit along a ray, ignoring the robot that casts it and sensor fixtures.
-class NearestHit : public b2RayCastCallback {
+/// Every fixture whose bounding box meets a query box, except the querying robot's and sensors.
+class Gather : public b2QueryCallback {
  public:
-  explicit NearestHit(const b2Body* self) : self_(self) {}
-  float ReportFixture(b2Fixture* fixture, const b2Vec2&, const b2Vec2& normal,
-                      float fraction) override {
-    if (fixture->GetBody() == self_ || fixture->IsSensor()) return -1.0f;
-    hit = true;
-    this->fraction = fraction;
-    this->normal = normal;
-    polygon = fixture->GetType() == b2Shape::e_polygon;
-    return fraction;  // clip the ray: later reports are nearer
+  Gather(const b2Body* self, std::vector<b2Fixture*>& out) : self_(self), out_(out) {}
+  bool ReportFixture(b2Fixture* fixture) override {
+    if (fixture->GetBody() != self_ && !fixture->IsSensor()) out_.push_back(fixture);
+    return true;
   }
-  bool hit = false;
-  float fraction = 1.0f;
-  b2Vec2 normal{0.0f, 0.0f};
-  bool polygon = false;
 
  private:
   const b2Body* self_;
+  std::vector<b2Fixture*>& out_;
 };
 
 }  // namespace
@@ -74,28 +67,66 @@ double ir_value_at_distance(double distance_m) {
   return last[1] + (kIrBaseline - last[1]) * (distance_m - last[0]) / (kIrMaxRange_m - last[0]);
 }
 
+void World::Impl::init_ir_rays() {
+  const RobotModel& m = sc.robot_model;
+  for (int k = 0; k < IrReadings::kCount; ++k) {
+    const double axis = kIrAngles_rad[k];
+    ir_origins[k].Set(static_cast<float>(m.ir_ring_radius_m * std::cos(axis)),
+                      static_cast<float>(m.ir_ring_radius_m * std::sin(axis)));
+    for (int j = 0; j < kIrRaysPerSensor; ++j) {
+      const double spread = kIrRaysPerSensor == 1 ? 0.0 : 2.0 * j / (kIrRaysPerSensor - 1) - 1.0;
+      const double a = axis + spread * m.ir_cone_half_angle_rad;
+      ir_dirs[k][j].Set(static_cast<float>(std::cos(a)), static_cast<float>(std::sin(a)));
+    }
+  }
+}
+
+// One tree query per robot gathers what is in range; each sensor's rays are then cast against
+// those fixtures directly (cheaper than a tree traversal per ray).
 IrReadings World::Impl::read_ir(const RobotState& r) {
   const RobotModel& m = sc.robot_model;
   IrReadings out;
   out.stamp_s = steps * dt;
-  const b2Vec2 centre = r.body->GetPosition();
-  const double heading = r.body->GetAngle();
+  const b2Transform& xf = r.body->GetTransform();
+  const float reach = static_cast<float>(m.ir_ring_radius_m + kIrMaxRange_m);
+  b2AABB around;
+  around.lowerBound = xf.p - b2Vec2(reach, reach);
+  around.upperBound = xf.p + b2Vec2(reach, reach);
+  ir_candidates.clear();
+  Gather gather(r.body, ir_candidates);
+  world.QueryAABB(&gather, around);
+
+  const float range = static_cast<float>(kIrMaxRange_m);
   for (int k = 0; k < IrReadings::kCount; ++k) {
-    const double axis = heading + kIrAngles_rad[k];
-    const b2Vec2 origin(centre.x + static_cast<float>(m.ir_ring_radius_m * std::cos(axis)),
-                        centre.y + static_cast<float>(m.ir_ring_radius_m * std::sin(axis)));
     double nearest = kIrMaxRange_m;
-    for (int j = 0; j < kIrRaysPerSensor; ++j) {
-      const double spread = kIrRaysPerSensor == 1 ? 0.0 : 2.0 * j / (kIrRaysPerSensor - 1) - 1.0;
-      const double a = axis + spread * m.ir_cone_half_angle_rad;
-      const b2Vec2 dir(static_cast<float>(std::cos(a)), static_cast<float>(std::sin(a)));
-      NearestHit hit(r.body);
-      world.RayCast(&hit, origin, origin + static_cast<float>(kIrMaxRange_m) * dir);
-      if (!hit.hit) continue;
-      double d = hit.fraction * kIrMaxRange_m;
-      // Box2D casts rays against a polygon's core; its surface is one skin further out.
-      if (hit.polygon) d -= kSkin_m / std::max(std::abs(b2Dot(dir, hit.normal)), 0.25f);
-      nearest = std::min(nearest, std::max(d, 0.0));
+    if (!ir_candidates.empty()) {
+      const b2Vec2 origin = b2Mul(xf, ir_origins[k]);
+      b2Vec2 ends[kIrRaysPerSensor];
+      b2AABB cone;
+      cone.lowerBound = cone.upperBound = origin;
+      for (int j = 0; j < kIrRaysPerSensor; ++j) {
+        ends[j] = origin + range * b2Mul(xf.q, ir_dirs[k][j]);
+        cone.lowerBound = b2Min(cone.lowerBound, ends[j]);
+        cone.upperBound = b2Max(cone.upperBound, ends[j]);
+      }
+      for (b2Fixture* f : ir_candidates) {
+        if (!b2TestOverlap(cone, f->GetAABB(0))) continue;
+        for (int j = 0; j < kIrRaysPerSensor; ++j) {
+          b2RayCastInput in;
+          in.p1 = origin;
+          in.p2 = ends[j];
+          in.maxFraction = 1.0f;
+          b2RayCastOutput hit;
+          if (!f->RayCast(&hit, in, 0)) continue;
+          double d = hit.fraction * kIrMaxRange_m;
+          // Box2D casts rays against a polygon's core; its surface is one skin further out.
+          if (f->GetType() == b2Shape::e_polygon) {
+            const b2Vec2 dir = (1.0f / range) * (ends[j] - origin);
+            d -= kSkin_m / std::max(std::abs(b2Dot(dir, hit.normal)), 0.25f);
+          }
+          nearest = std::min(nearest, std::max(d, 0.0));
+        }
+      }
     }
     const double value = ir_value_at_distance(nearest) + m.ir_noise_sd * ir_rng.normal();
     out.value[k] = static_cast<std::uint16_t>(std::lround(std::clamp(value, 0.0, 1023.0)));

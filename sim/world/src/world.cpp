@@ -71,6 +71,7 @@ World::Impl::Impl(const Scenario& s, std::uint64_t seed)
   build_box();
   build_goal();
   build_robots();
+  init_ir_rays();
   for (RobotState& r : robots) update_bumps(r);
 }
 
@@ -182,7 +183,10 @@ std::uint64_t World::state_hash() const {
   h.add_body(w.box);
   for (const RobotState& r : w.robots) {
     h.add_body(r.body);
-    for (double v : {r.cmd_l, r.cmd_r, r.ramp_l, r.ramp_r, r.noise_l, r.noise_r}) h.add(v);
+    for (double v :
+         {r.cmd_l, r.cmd_r, r.ramp_l, r.ramp_r, r.noise_l, r.noise_r, r.integral_l, r.integral_r}) {
+      h.add(v);
+    }
     h.add(r.trapped);
     h.add(r.trap_bump);
     h.add(r.strong_sign_l);

@@ -22,6 +22,9 @@ constexpr double kSkin_m = b2_polygonRadius;
 constexpr double kMaxWheelSpeed_mps = 0.8138;
 /// Correlation time of the wheel-speed noise (slowly drifting, like tyre and motor variation).
 constexpr double kWheelNoiseTau_s = 0.5;
+/// Per step, the share of the proportional wheel force added to the integral (load take-up in
+/// about 1 / gain steps).
+constexpr double kDriveIntegralGain = 0.2;
 /// A trapped robot escapes only if its drive reverses within this time (a jerk).
 constexpr double kJerkWindow_s = 0.5;
 /// After escaping, a robot ignores that bump for this long (time to drive off it).
@@ -30,8 +33,8 @@ constexpr double kBumpImmunity_s = 2.0;
 constexpr double kTrapHoldForce_n = 50.0;
 constexpr double kTrapHoldTorque_nm = 5.0;
 /// Friction anchors over the box footprint (along × across the long axis).
-constexpr int kAnchorsAlong = 8;
-constexpr int kAnchorsAcross = 2;
+constexpr int kAnchorsAlong = 6;
+constexpr int kAnchorsAcross = 1;
 /// IR: rays per sensor over its cone, and the longest distance a sensor reports.
 constexpr int kIrRaysPerSensor = 3;
 constexpr double kIrMaxRange_m = 0.25;
@@ -47,10 +50,11 @@ struct Anchor {
 struct RobotState {
   int id = 0;
   b2Body* body = nullptr;
-  double cmd_l = 0, cmd_r = 0;      ///< commanded rim speeds, m/s
-  double ramp_l = 0, ramp_r = 0;    ///< after the speed-profile ramp, m/s
-  double noise_l = 0, noise_r = 0;  ///< relative wheel-speed error (correlated noise)
-  double wheel_l = 0, wheel_r = 0;  ///< actual rim speeds the drive tracks, m/s
+  double cmd_l = 0, cmd_r = 0;            ///< commanded rim speeds, m/s
+  double ramp_l = 0, ramp_r = 0;          ///< after the speed-profile ramp, m/s
+  double noise_l = 0, noise_r = 0;        ///< relative wheel-speed error (correlated noise)
+  double wheel_l = 0, wheel_r = 0;        ///< actual rim speeds the drive tracks, m/s
+  double integral_l = 0, integral_r = 0;  ///< integral part of the wheel force, newtons
   Rgb8 led;
   // Bumps.
   bool trapped = false;
@@ -80,6 +84,7 @@ struct World::Impl {
   double floor_mu_at(const b2Vec2& p) const;
 
   // ir.cpp
+  void init_ir_rays();
   IrReadings read_ir(const detail::RobotState& r);
 
   bool box_touches_goal() const;
@@ -95,6 +100,10 @@ struct World::Impl {
   b2Transform goal_xf;
   std::vector<detail::Anchor> anchors;
   std::vector<detail::RobotState> robots;
+  /// IR sensor origins and ray directions in the robot frame; scratch list of nearby fixtures.
+  b2Vec2 ir_origins[IrReadings::kCount];
+  b2Vec2 ir_dirs[IrReadings::kCount][detail::kIrRaysPerSensor];
+  std::vector<b2Fixture*> ir_candidates;
   detail::Rng drive_rng;  ///< wheel noise
   detail::Rng ir_rng;     ///< sensor noise: reading the IR never changes the physics
 };

@@ -1,0 +1,10 @@
+if(COOP_ROBOT_ONLY)
+  return()
+endif()
+if(NOT TARGET coop::scenario OR NOT TARGET coop::world)
+  message(STATUS "coop-world-demo: skipped (needs coop::scenario and coop::world)")
+  return()
+endif()
+
+add_executable(coop-world-demo main.cpp)
+target_link_libraries(coop-world-demo PRIVATE coop::world coop::scenario coop::options)
