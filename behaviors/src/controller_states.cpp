@@ -34,15 +34,25 @@ void Controller::tick_reposition(double now_s) {
     enter(BehaviorState::kBackoff, "reposition timeout", now_s);
     return;
   }
-  if (phase_ == Phase::kPulse && now_s < phase_deadline_s_) return;
+  if (phase_ == Phase::kPulse) {
+    if (now_s < phase_deadline_s_) return;
+    // Pause as long as the pulse lasted, so the next decision reads the IR at rest.
+    drive(0.0, 0.0);
+    phase_ = Phase::kWait;
+    phase_deadline_s_ = now_s + params_.reposition_pulse_s;
+    return;
+  }
+  if (phase_ == Phase::kWait && now_s < phase_deadline_s_) return;
   phase_ = Phase::kMain;
   const int diff = ir_diff();
   if (std::abs(diff) > params_.ir_diff_threshold) {
-    // The nearer side reads higher: turn towards it to face the box square.
+    // The nearer side reads higher: turn towards it to face the box square. Near square the
+    // readings differ less: shorter pulses, so the robot does not swing past the band.
     const double v = diff > 0 ? params_.turn_speed_mps : -params_.turn_speed_mps;
+    const double scale = std::min(1.0, std::max(0.3, std::abs(diff) / 500.0));
     drive(-v, v);
     phase_ = Phase::kPulse;
-    phase_deadline_s_ = now_s + params_.reposition_pulse_s;
+    phase_deadline_s_ = now_s + scale * params_.reposition_pulse_s;
   } else if (ir_front() > params_.max_ir_threshold) {
     enter(BehaviorState::kReadyToPush, "IR front > max, FL ~ FR", now_s);
   } else {

@@ -98,11 +98,11 @@ TEST(Reposition, JerksTowardsTheNearerSide) {
   mock::WheelCommand w = rig.robot.wheels();
   EXPECT_LT(w.left_mps, 0.0);  // turn left in place
   EXPECT_GT(w.right_mps, 0.0);
+  // A pulse is followed by a pause (wheels still) before the next reading is acted on.
+  EXPECT_TRUE(rig.run_until([&] { return rig.robot.wheels().right_mps == 0.0; }, 0.3));
   rig.robot.set_front_ir(700, 950, 1000);  // now the right side is nearer
-  rig.run_for(rig.params.reposition_pulse_s + 0.1);
-  w = rig.robot.wheels();
-  EXPECT_GT(w.left_mps, 0.0);
-  EXPECT_LT(w.right_mps, 0.0);
+  EXPECT_TRUE(rig.run_until([&] { return rig.robot.wheels().left_mps > 0.0; }, 0.5));
+  EXPECT_LT(rig.robot.wheels().right_mps, 0.0);
   EXPECT_EQ(rig.state(), BehaviorState::kReposition);
 }
 
