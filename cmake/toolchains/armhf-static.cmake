@@ -13,10 +13,9 @@ set(CMAKE_LIBRARY_ARCHITECTURE arm-linux-gnueabihf)
 
 # The Khepera IV's Cortex-A8 (the same flags as K-Team's SDK).
 set(CMAKE_C_FLAGS_INIT "-march=armv7-a -mfloat-abi=hard -mfpu=neon -mtune=cortex-a8")
-set(CMAKE_CXX_FLAGS_INIT "-march=armv7-a -mfloat-abi=hard -mfpu=neon -mtune=cortex-a8")
+# -Wno-psabi: silences GCC's notes about the GCC 7.1 ARM ABI change (nothing to act on).
+set(CMAKE_CXX_FLAGS_INIT "-march=armv7-a -mfloat-abi=hard -mfpu=neon -mtune=cortex-a8 -Wno-psabi")
 set(CMAKE_EXE_LINKER_FLAGS_INIT "-static")
-# Static linking: prefer .a archives everywhere.
-set(CMAKE_FIND_LIBRARY_SUFFIXES .a)
 
 # Only armhf libraries and headers; host programs.
 set(CMAKE_FIND_ROOT_PATH_MODE_PROGRAM NEVER)

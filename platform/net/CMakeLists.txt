@@ -1,6 +1,11 @@
 # The Observer–robot UDP link (C++14, any host): datagram format, sockets, feed/link/publisher.
 find_path(COOP_SODIUM_INCLUDE_DIR sodium.h REQUIRED)
-find_library(COOP_SODIUM_LIBRARY NAMES sodium REQUIRED)
+# A static executable needs the archive (find_library would pick the .so first).
+if(CMAKE_EXE_LINKER_FLAGS MATCHES "(^| )-static( |$)")
+  find_library(COOP_SODIUM_LIBRARY NAMES libsodium.a REQUIRED)
+else()
+  find_library(COOP_SODIUM_LIBRARY NAMES sodium REQUIRED)
+endif()
 
 add_library(coop_net STATIC src/datagram.cpp src/udp.cpp src/link.cpp)
 add_library(coop::net ALIAS coop_net)

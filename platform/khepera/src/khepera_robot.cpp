@@ -121,6 +121,7 @@ void KheperaRobot::safe_stop() {
   kh4_SetMode(kh4RegIdle, dev_);
   kh4_SetRGBLeds(0, 0, 0, 0, 0, 0, 0, 0, 0, dev_);
   stop_camera_locked();
+  stop_done_ = true;
 }
 
 Robot KheperaRobot::view(int id, ObserverFeed* observer, PeerLink* peers) {

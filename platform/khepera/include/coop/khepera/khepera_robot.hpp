@@ -90,7 +90,8 @@ class KheperaRobot {
 
   /// The shutdown sequence; idempotent, thread-safe.
   void safe_stop();
-  bool stopped() const { return stopped_.load(); }
+  /// True once the shutdown sequence has completed.
+  bool stopped() const { return stop_done_.load(); }
   bool watchdog_tripped() const { return watchdog_tripped_.load(); }
 
   /// False if the read failed.
@@ -143,7 +144,8 @@ class KheperaRobot {
   Clock clock_;
   knet_dev_s* dev_ = nullptr;
   mutable std::mutex dev_mutex_;  // dsPIC calls from the control and watchdog threads
-  std::atomic<bool> stopped_{false};
+  std::atomic<bool> stopped_{false};    // stop begun: commands are ignored from here on
+  std::atomic<bool> stop_done_{false};  // shutdown sequence completed
   std::atomic<bool> watchdog_tripped_{false};
   double last_tick_s_ = 0.0;  // guarded by watchdog_mutex_
 
