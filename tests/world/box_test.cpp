@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <string>
 
 #include "world_test_util.hpp"
 
@@ -39,7 +40,9 @@ TEST(Box, TwoRobotsMoveAHeavyBoxFartherThanOne) {
   // one robot can only pivot it slowly, two together push it along.
   const double one = push(pushing_scenario(1, 1.5), 10.0);
   const double two = push(pushing_scenario(2, 1.5), 10.0);
-  EXPECT_GT(two, 0.5);
+  RecordProperty("one_robot_m", std::to_string(one));
+  RecordProperty("two_robots_m", std::to_string(two));
+  EXPECT_GT(two, 0.8);  // about the 0.95 m the robots drive in 10 s
   EXPECT_GT(two, 2.0 * one) << "one robot " << one << " m, two robots " << two << " m";
 }
 

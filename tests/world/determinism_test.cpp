@@ -46,6 +46,13 @@ TEST(Determinism, SameSeedSameHashAfterSixtySeconds) {
   EXPECT_NE(a, run_hash(43, 60.0));
 }
 
+// Golden value for this machine kind (Debian 12 x86-64, libbox2d 2.4.1, -ffp-contract=off).
+// A deliberate change to the physics changes it: run this test, check the physics tests still
+// pass, and paste the new value with the reason in the commit message.
+TEST(Determinism, GoldenHash) {
+  EXPECT_EQ(run_hash(42, 60.0), 0xa01a43be7e8fd249ull);
+}
+
 TEST(Determinism, HashCoversTheState) {
   World a(busy_scenario(), 1), b(busy_scenario(), 1);
   EXPECT_EQ(a.state_hash(), b.state_hash());

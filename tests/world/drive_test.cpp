@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <stdexcept>
 
 #include "world_test_util.hpp"
 
@@ -136,6 +137,15 @@ TEST(Drive, CommandsAreClampedToTheKheperaMaximum) {
   run(w, 6.0);
   EXPECT_NEAR(w.snapshot().robots[0].left_mps, 0.8138, 1e-9);
   EXPECT_THROW(w.set_wheel_speeds(1, 0.0, 0.0), std::out_of_range);
+}
+
+TEST(World, RejectsANonPhysicalModel) {
+  Scenario s = quiet_arena();
+  s.box.mass_kg = 0.0;
+  EXPECT_THROW(World(s, 1), std::invalid_argument);
+  s = quiet_arena();
+  s.timing.physics_hz = -100.0;
+  EXPECT_THROW(World(s, 1), std::invalid_argument);
 }
 
 }  // namespace

@@ -59,10 +59,20 @@ std::uint64_t stream_seed(std::uint64_t seed, std::uint64_t stream) {
 
 World::Impl::Impl(const Scenario& s, std::uint64_t seed)
     : sc(s), drive_rng(stream_seed(seed, 1)), ir_rng(stream_seed(seed, 2)) {
-  if (!(sc.timing.physics_hz > 0.0)) {
-    throw std::invalid_argument("World: timing.physics_hz must be positive, got " +
-                                std::to_string(sc.timing.physics_hz));
-  }
+  // The loader validates ranges; a scenario built in code gets the same guard here.
+  auto require_positive = [](double v, const char* key) {
+    if (!(v > 0.0) || !std::isfinite(v)) {
+      throw std::invalid_argument(std::string("World: ") + key + " must be positive, got " +
+                                  std::to_string(v));
+    }
+  };
+  require_positive(sc.timing.physics_hz, "timing.physics_hz");
+  require_positive(sc.box.mass_kg, "box.mass_kg");
+  require_positive(sc.box.length_m, "box.length_m");
+  require_positive(sc.box.width_m, "box.width_m");
+  require_positive(sc.robot_model.mass_kg, "robot_model.mass_kg");
+  require_positive(sc.robot_model.body_radius_m, "robot_model.body_radius_m");
+  require_positive(sc.robot_model.wheel_base_m, "robot_model.wheel_base_m");
   dt = 1.0 / sc.timing.physics_hz;
   world.SetAllowSleeping(false);
   b2BodyDef def;
