@@ -82,6 +82,11 @@ void Controller::tick_search(double now_s) {
     box_found_decide(now_s);
     return;
   }
+  if (blob_.dark && ir_front() > params_.max_ir_threshold) {
+    // Pressed against something, the eye sees nothing: back off to see again.
+    enter(BehaviorState::kBackoff, "eye blind in contact", now_s);
+    return;
+  }
   switch (phase_) {
     case Phase::kSpin:
       if (now_s >= phase_deadline_s_) search_start_leg(leg_s_, now_s);

@@ -87,7 +87,12 @@ void Controller::tick_align(double now_s) {
         phase_ = Phase::kWait;
         return;
       }
-      if (!box_.valid) return;
+      if (!box_.valid) {
+        if (now_s >= entered_s_ + params_.observer_wait_s) {
+          enter(BehaviorState::kBackoff, "no Observer points", now_s);
+        }
+        return;
+      }
       status_ = Status::kActive;
       saved_ = box_;
       drive(params_.push_speed_mps, params_.push_speed_mps);

@@ -179,3 +179,19 @@ TEST(Determinism, SameSeedSameRun) {
 
 }  // namespace
 }  // namespace coop
+
+namespace coop {
+namespace {
+
+TEST(Search, BlindInContactBacksOff) {
+  test::Rig rig;
+  rig.robot.set_frame(mock::solid_frame(test::kEyeW, test::kEyeH, Rgb8{5, 4, 4}));
+  test::set_docked(rig.robot);
+  rig.start(BehaviorState::kSearch);
+  rig.tick();
+  EXPECT_EQ(rig.state(), BehaviorState::kBackoff);
+  EXPECT_EQ(rig.last_transition().stimulus, "eye blind in contact");
+}
+
+}  // namespace
+}  // namespace coop
