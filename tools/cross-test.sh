@@ -3,6 +3,7 @@
 # libkhepera test double, and runs the behaviour, platform (Khepera backend, net) and
 # robot-file tests plus `coop-robot --help` under qemu-arm.
 # Usage: tools/cross-test.sh [build-dir]   (default build-armhf)
+# COOP_CROSS_BUILD_ONLY=1: build only (tools/test-flash.sh uses this).
 # GoogleTest for armhf is built from Debian's sources in /usr/src/googletest (once per build dir).
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -28,6 +29,10 @@ cmake -S . -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=Release -DCMAKE_TOOLCHAIN_FIL
   -DCOOP_ROBOT_ONLY=ON -DCOOP_BUILD_TESTS=ON -DCOOP_WERROR=ON \
   -DGTest_DIR="$gtest_prefix/lib/cmake/GTest" >/dev/null
 cmake --build "$build" -j "$jobs"
+if [ "${COOP_CROSS_BUILD_ONLY:-0}" = 1 ]; then
+  echo "cross-test: built $build (tests not run: COOP_CROSS_BUILD_ONLY=1)"
+  exit 0
+fi
 
 robot=$build/tools/robot/coop-robot
 file "$robot" | grep -q "ARM, EABI5" || { echo "cross-test: $robot is not an armhf binary" >&2; exit 1; }

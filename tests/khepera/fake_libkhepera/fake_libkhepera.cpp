@@ -3,6 +3,8 @@
 #include <khepera/khepera.h>
 
 #include <chrono>
+#include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <mutex>
 #include <sstream>
@@ -35,6 +37,12 @@ void record(const char* name, Args... args) {
   s << ")";
   std::lock_guard<std::mutex> lock(mutex);
   log.push_back(s.str());
+  if (const char* path = std::getenv("FAKE_LIBKHEPERA_LOG")) {
+    if (std::FILE* f = std::fopen(path, "a")) {
+      std::fprintf(f, "%s\n", s.str().c_str());
+      std::fclose(f);
+    }
+  }
 }
 
 }  // namespace

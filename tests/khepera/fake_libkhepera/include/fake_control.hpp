@@ -23,8 +23,9 @@ struct Script {
 void reset();
 /// The script (edit before the code under test runs).
 Script& script();
-/// Every call so far, formatted "name(arg,arg)", in order. Camera frame reads are counted, not
-/// logged (they come from a thread at frame rate).
+/// Every call so far (also appended to the file named by $FAKE_LIBKHEPERA_LOG, if set, for
+/// end-to-end tests of a whole robot program), formatted "name(arg,arg)", in order. Camera frame
+/// reads are counted, not logged (they come from a thread at frame rate).
 std::vector<std::string> calls();
 /// Calls whose name starts with `prefix`.
 std::vector<std::string> calls_starting(const std::string& prefix);
