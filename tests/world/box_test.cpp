@@ -46,6 +46,18 @@ TEST(Box, TwoRobotsMoveAHeavyBoxFartherThanOne) {
   EXPECT_GT(two, 2.0 * one) << "one robot " << one << " m, two robots " << two << " m";
 }
 
+TEST(Box, PushingRobotsKeepTheirSpeedUnderLoad) {
+  // The wheel control takes up the box's 1.2 N friction: no speed sag while force remains.
+  Scenario s = pushing_scenario(2, 0.35);
+  World w(s, 3);
+  for (int i = 0; i < 2; ++i) w.set_wheel_speeds(i, 0.1, 0.1);
+  run(w, 2.0);
+  const double y0 = w.snapshot().box.pose.y;
+  run(w, 5.0);
+  EXPECT_NEAR((w.snapshot().box.pose.y - y0) / 5.0, 0.1, 0.002);
+  EXPECT_NEAR(w.snapshot().box.velocity.y, 0.1, 0.002);
+}
+
 TEST(Box, RestsWithoutRobots) {
   EXPECT_LT(push(pushing_scenario(0, 0.35), 5.0), 1e-6);
 }
