@@ -250,6 +250,25 @@ TEST(ScenarioErrors, BadSet) {
 TEST(ScenarioErrors, DeepNestingIsRejected) {
   const std::string deep = "box: " + std::string(100, '[') + std::string(100, ']') + "\n";
   expect_text_error(deep, 1, "*", "nesting deeper than");
+  // Hundreds of kilobytes of brackets are refused before yaml-cpp spends seconds on them.
+  expect_text_error(std::string(200000, '['), 1, "", "nesting deeper than");
+  expect_text_error("a:\n  b: " + std::string(100000, '{'), 2, "", "nesting deeper than");
+  // Block nesting: compact "- - - ..." lists (yaml-cpp itself gives up first: any error will do).
+  std::string dashes;
+  for (int i = 0; i < 20000; ++i) dashes += "- ";
+  expect_text_error(dashes + "x\n", 1, "*", "");
+  expect_text_error(
+      "- - - - - - - - - - - - - - - - - - - - - - - - - - - - - - - - - - - - - - - - "
+      "- - - - - - - - - - - - - - - - - - - - - - - - - - - - - - x\n",
+      1, "*", "nesting deeper than");
+  // Brackets inside quotes and comments do not count.
+  EXPECT_NO_THROW(load_scenario_text(
+      "arena:\n  name: \"" + std::string(100, '[') + "\" # " + std::string(100, '{') + "\n",
+      "t.yaml"));
+}
+
+TEST(ScenarioErrors, OversizedInputIsRejected) {
+  expect_text_error(std::string(300 * 1024, ' '), 0, "", "larger than");
 }
 
 TEST(ScenarioErrors, AliasBombIsRejected) {

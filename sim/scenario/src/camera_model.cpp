@@ -83,23 +83,29 @@ double radial_monotonic_limit(const Distortion& d, double r_limit) {
   return r_limit;
 }
 
-std::optional<std::array<double, 2>> project_to_image(const OverheadCameraConfig& camera,
-                                                      const Vec3& world) {
-  const auto r = camera_rotation(camera.position, camera.look_at);
-  const double dx = world.x - camera.position.x, dy = world.y - camera.position.y,
-               dz = world.z - camera.position.z;
+CameraProjector::CameraProjector(const OverheadCameraConfig& camera)
+    : position_(camera.position),
+      rotation_(camera_rotation(camera.position, camera.look_at)),
+      k_(resolve_intrinsics(camera.intrinsics)),
+      distortion_(camera.intrinsics.distortion),
+      max_radius_(radial_monotonic_limit(camera.intrinsics.distortion, 60.0)) {}  // ≈ 89° off axis
+
+std::optional<std::array<double, 2>> CameraProjector::project(const Vec3& world) const {
+  const auto& r = rotation_;
+  const double dx = world.x - position_.x, dy = world.y - position_.y, dz = world.z - position_.z;
   const double xc = r[0] * dx + r[1] * dy + r[2] * dz;
   const double yc = r[3] * dx + r[4] * dy + r[5] * dz;
   const double zc = r[6] * dx + r[7] * dy + r[8] * dz;
   if (zc <= 1e-9) return std::nullopt;
   const double x = xc / zc, y = yc / zc;
-  // Beyond the fold the lens model maps far points back into the image: treat as unseen.
-  const Distortion& dist = camera.intrinsics.distortion;
-  const double kMaxRadius = 60.0;  // about 89° off axis
-  if (std::hypot(x, y) > radial_monotonic_limit(dist, kMaxRadius)) return std::nullopt;
-  const auto xy = distort(dist, x, y);
-  const PinholeIntrinsics k = resolve_intrinsics(camera.intrinsics);
-  return std::array<double, 2>{k.fx_px * xy[0] + k.cx_px, k.fy_px * xy[1] + k.cy_px};
+  if (std::hypot(x, y) > max_radius_) return std::nullopt;
+  const auto xy = distort(distortion_, x, y);
+  return std::array<double, 2>{k_.fx_px * xy[0] + k_.cx_px, k_.fy_px * xy[1] + k_.cy_px};
+}
+
+std::optional<std::array<double, 2>> project_to_image(const OverheadCameraConfig& camera,
+                                                      const Vec3& world) {
+  return CameraProjector(camera).project(world);
 }
 
 bool inside_image(const Intrinsics& intrinsics, const std::array<double, 2>& pixel) {

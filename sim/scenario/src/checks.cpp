@@ -140,10 +140,11 @@ struct Checker {
     }
     // A 5 × 5 grid over the floor, corners and centre included.
     int in_front = 0, in_image = 0;
+    const CameraProjector projector(cam);
     for (int i = 0; i <= 4; ++i) {
       for (int j = 0; j <= 4; ++j) {
         const Vec3 p{s.arena.width_m * i / 4.0, s.arena.length_m * j / 4.0, 0.0};
-        const auto pixel = project_to_image(cam, p);
+        const auto pixel = projector.project(p);
         if (!pixel) continue;
         ++in_front;
         if (inside_image(cam.intrinsics, *pixel)) ++in_image;

@@ -38,13 +38,18 @@ std::string read_file(const fs::path& path, const detail::Where& asked_at,
     if (asked_at.file.empty()) throw ScenarioError(shown, 0, 0, "", "not a regular file");
     detail::fail(asked_at, key_path, "not a regular file: " + shown);
   }
+  // /proc files report size 0 and are read as empty; oversized files are refused unread.
+  const auto size = fs::file_size(path, ec);
+  if (!ec && size > detail::kMaxFileBytes) {
+    throw ScenarioError(shown, 0, 0, "",
+                        "file larger than " + std::to_string(detail::kMaxFileBytes) + " bytes");
+  }
   std::ifstream in(path, std::ios::binary);
   if (!in) throw ScenarioError(shown, 0, 0, "", "cannot open the file");
-  std::string text;
-  text.resize(detail::kMaxFileBytes + 1);
+  std::string text(ec ? 0 : static_cast<std::size_t>(size), '\0');
   in.read(text.data(), static_cast<std::streamsize>(text.size()));
   text.resize(static_cast<std::size_t>(in.gcount()));
-  return text;  // parse_yaml rejects the oversized remainder
+  return text;
 }
 
 // Resolves `extends:` of `doc` (found in directory `dir`): returns the merged tree.

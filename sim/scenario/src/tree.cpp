@@ -3,6 +3,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include <cctype>
+#include <cstring>
 
 #include "coop/sim/scenario_loader.hpp"
 
@@ -83,6 +84,47 @@ struct Converter {
   }
 };
 
+// yaml-cpp needs seconds for a few hundred kilobytes of '[' before its own depth guard fires:
+// refuse deep flow nesting ([ and {) up front. A rough scan (quotes and comments skipped) is
+// enough: it only has to bound the depth, the parser still judges the syntax.
+void check_flow_depth(const std::string& text, const std::string& file) {
+  int depth = 0, line = 1, column = 0;
+  char quote = 0, previous = '\n', significant = '\n';
+  bool comment = false;
+  for (std::size_t i = 0; i < text.size(); ++i) {
+    const char c = text[i];
+    ++column;
+    if (c == '\n') {
+      ++line;
+      column = 0;
+      comment = false;
+    } else if (comment) {
+      continue;
+    } else if (quote) {
+      if (quote == '"' && c == '\\') {
+        ++i;
+        ++column;
+      } else if (c == quote) {
+        quote = 0;
+      }
+    } else if ((c == '"' || c == '\'') && std::strchr(" \t\n[{,", previous)) {
+      quote = c;
+    } else if (c == '#' && std::strchr(" \t\n", previous)) {
+      comment = true;
+    } else if (c == '[' || c == '{') {
+      if (depth > 0 || std::strchr("\n:-?[{,", significant)) ++depth;
+      if (depth > kMaxDepth) {
+        throw ScenarioError(file, line, column, "",
+                            "nesting deeper than " + std::to_string(kMaxDepth) + " levels");
+      }
+    } else if ((c == ']' || c == '}') && depth > 0) {
+      --depth;
+    }
+    previous = c;
+    if (c != ' ' && c != '\t') significant = c;
+  }
+}
+
 bool is_index(const std::string& s) {
   if (s.empty() || s.size() > 9) return false;
   for (char c : s) {
@@ -116,6 +158,7 @@ Node parse_yaml(const std::string& text, const std::string& file) {
     throw ScenarioError(file, 0, 0, "",
                         "file larger than " + std::to_string(kMaxFileBytes) + " bytes");
   }
+  check_flow_depth(text, file);
   YAML::Node doc;
   try {
     doc = YAML::Load(text);

@@ -33,9 +33,9 @@ struct Node {
 
 /// Input limits: they keep hostile or broken files (billion laughs, deep nesting, /dev/zero)
 /// from exhausting memory or the stack.
-constexpr std::size_t kMaxFileBytes = 1 << 20;
+constexpr std::size_t kMaxFileBytes = 256 * 1024;
 constexpr int kMaxDepth = 64;
-constexpr std::size_t kMaxNodes = 200000;
+constexpr std::size_t kMaxNodes = 20000;
 constexpr int kMaxExtendsChain = 32;
 
 /// Parses YAML text into a tree; throws ScenarioError (malformed YAML, limits, non-scalar keys,

@@ -31,8 +31,23 @@ std::array<double, 2> distort(const Distortion& d, double x, double y);
 /// it never stops increasing before).
 double radial_monotonic_limit(const Distortion& d, double r_limit);
 
-/// Where a world point lands in the distorted image, in pixels; nullopt if it is behind the
-/// camera or outside the radius where the lens model is valid (see radial_monotonic_limit).
+/// Projects world points into the distorted image; set up once per camera.
+class CameraProjector {
+ public:
+  explicit CameraProjector(const OverheadCameraConfig& camera);
+  /// Pixel of a world point; nullopt if it is behind the camera or beyond the radius where the
+  /// lens model stops being monotonic (there it would fold far points back into the image).
+  std::optional<std::array<double, 2>> project(const Vec3& world) const;
+
+ private:
+  Vec3 position_;
+  std::array<double, 9> rotation_;
+  PinholeIntrinsics k_;
+  Distortion distortion_;
+  double max_radius_;
+};
+
+/// One-off convenience for CameraProjector(camera).project(world).
 std::optional<std::array<double, 2>> project_to_image(const OverheadCameraConfig& camera,
                                                       const Vec3& world);
 

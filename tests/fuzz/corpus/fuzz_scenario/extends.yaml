@@ -1,0 +1,3 @@
+extends: arena1.yaml
+box:
+  pose: {x_m: 1.0, y_m: 0.5}
