@@ -109,6 +109,35 @@ TEST(Ir, SeesTheBoxAndOtherRobotsButNotItself) {
   for (std::uint16_t v : o.read_ir(0).value) EXPECT_EQ(v, 83);
 }
 
+TEST(Ir, ReadsTheMaximumWhilePushingTheBox) {
+  // Pressed into the box (within Box2D's slop) the front sensor reads as at distance 0.
+  Scenario s = quiet_arena();
+  s.box.pose = Pose2{1.5, 1.5, 0.0};
+  s.box.mass_kg = 3.0;  // too heavy to move: the robot presses against it
+  s.robots.push_back(robot_at(0, 1.5, 1.5 - s.box.width_m / 2 - 0.2, kPi / 2));
+  World w(s, 1);
+  w.set_wheel_speeds(0, 0.1, 0.1);
+  run(w, 3.0);
+  ASSERT_TRUE(w.snapshot().robots[0].touching_box);
+  EXPECT_GE(w.read_ir(0).value[IrReadings::kFront], 1010);
+}
+
+TEST(Ir, SeesTheBoxCornerWhereItIs) {
+  // The front-left sensor's central ray passes 2 mm inside the box's sharp corner.
+  Scenario s = quiet_arena();
+  s.box.pose = Pose2{1.5, 1.5, 0.0};
+  s.robot_model.ir_cone_half_angle_rad = 0.0;  // one direction: the central ray only
+  const double ring = s.robot_model.ir_ring_radius_m;
+  const double corner_x = 1.5 - s.box.length_m / 2, corner_y = 1.5 - s.box.width_m / 2;
+  // Robot heading +x; its front-left sensor (+45°) at distance 0.05 from the corner's diagonal.
+  const double d = 0.05, c45 = std::cos(kPi / 4);
+  const double sx = corner_x + 0.002 - d * c45, sy = corner_y - d * c45;  // sensor position
+  s.robots.push_back(robot_at(0, sx - ring * c45, sy - ring * c45, 0.0));
+  World w(s, 1);
+  // The ray meets the bottom face (y = corner_y) at x = corner_x + 0.002: distance d exactly.
+  EXPECT_NEAR(w.read_ir(0).value[IrReadings::kFrontLeft], ir_value_at_distance(d), 1.0);
+}
+
 TEST(Ir, SeesASolidGoalOnly) {
   Scenario s = quiet_arena();
   s.goal.pose = Pose2{1.5, 1.5, 0.0};

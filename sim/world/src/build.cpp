@@ -21,6 +21,13 @@ b2Vec2 vec(double x, double y) {
 
 }  // namespace
 
+std::uintptr_t World::Impl::add_outline(double hx, double hy, double cx, double cy) {
+  b2PolygonShape outline;
+  outline.SetAsBox(static_cast<float>(hx), static_cast<float>(hy), vec(cx, cy), 0.0f);
+  outlines.push_back(outline);
+  return outlines.size();  // 1-based: 0 means "no outline" (discs)
+}
+
 void World::Impl::build_walls() {
   if (!sc.arena.walls) return;
   const double w = sc.arena.width_m, l = sc.arena.length_m, t = 0.2;  // wall thickness
@@ -41,6 +48,7 @@ void World::Impl::build_walls() {
     b2FixtureDef fd;
     fd.shape = &shape;
     fd.friction = static_cast<float>(sc.box.robot_contact_mu);
+    fd.userData.pointer = add_outline(s.hx + kSkin_m, s.hy + kSkin_m, s.cx, s.cy);
     walls->CreateFixture(&fd);
   }
 }
@@ -60,6 +68,7 @@ void World::Impl::build_box() {
     fd.shape = &shape;
     fd.density = 1.0f;  // mass data is set below
     fd.friction = static_cast<float>(bc.robot_contact_mu);
+    fd.userData.pointer = add_outline(hx, hy, cx, 0.0);
     box->CreateFixture(&fd);
   };
   const double L = bc.length_m, W = bc.width_m;
@@ -129,6 +138,7 @@ void World::Impl::build_goal() {
   b2FixtureDef fd;
   fd.shape = &goal_shape;
   fd.friction = static_cast<float>(sc.box.robot_contact_mu);
+  fd.userData.pointer = add_outline(g.size_x_m / 2, g.size_y_m / 2, 0.0, 0.0);
   goal->CreateFixture(&fd);
 }
 

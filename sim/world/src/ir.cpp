@@ -81,6 +81,26 @@ void World::Impl::init_ir_rays() {
   }
 }
 
+// Nearest of a sensor's rays against one fixture: polygons by their true outline (a sensor
+// pressed into the outline, within Box2D's slop, reads distance 0), discs as they are.
+double World::Impl::ray_distance(b2Fixture* f, const b2Vec2& origin,
+                                 const b2Vec2 (&ends)[kIrRaysPerSensor]) const {
+  const std::uintptr_t tag = f->GetUserData().pointer;
+  const b2Shape* shape = tag ? &outlines[tag - 1] : f->GetShape();
+  const b2Transform& xf = f->GetBody()->GetTransform();
+  if (tag && shape->TestPoint(xf, origin)) return 0.0;
+  double nearest = kIrMaxRange_m;
+  for (int j = 0; j < kIrRaysPerSensor; ++j) {
+    b2RayCastInput in;
+    in.p1 = origin;
+    in.p2 = ends[j];
+    in.maxFraction = 1.0f;
+    b2RayCastOutput hit;
+    if (shape->RayCast(&hit, in, xf, 0)) nearest = std::min(nearest, hit.fraction * kIrMaxRange_m);
+  }
+  return nearest;
+}
+
 // One tree query per robot gathers what is in range; each sensor's rays are then cast against
 // those fixtures directly (cheaper than a tree traversal per ray).
 IrReadings World::Impl::read_ir(const RobotState& r) {
@@ -111,21 +131,7 @@ IrReadings World::Impl::read_ir(const RobotState& r) {
       }
       for (b2Fixture* f : ir_candidates) {
         if (!b2TestOverlap(cone, f->GetAABB(0))) continue;
-        for (int j = 0; j < kIrRaysPerSensor; ++j) {
-          b2RayCastInput in;
-          in.p1 = origin;
-          in.p2 = ends[j];
-          in.maxFraction = 1.0f;
-          b2RayCastOutput hit;
-          if (!f->RayCast(&hit, in, 0)) continue;
-          double d = hit.fraction * kIrMaxRange_m;
-          // Box2D casts rays against a polygon's core; its surface is one skin further out.
-          if (f->GetType() == b2Shape::e_polygon) {
-            const b2Vec2 dir = (1.0f / range) * (ends[j] - origin);
-            d -= kSkin_m / std::max(std::abs(b2Dot(dir, hit.normal)), 0.25f);
-          }
-          nearest = std::min(nearest, std::max(d, 0.0));
-        }
+        nearest = std::min(nearest, ray_distance(f, origin, ends));
       }
     }
     const double value = ir_value_at_distance(nearest) + m.ir_noise_sd * ir_rng.normal();

@@ -16,7 +16,7 @@ namespace detail {
 
 constexpr double kGravity_mps2 = 9.81;
 /// Box2D rounds every polygon by this skin; shapes are built smaller by it so that their
-/// collision surfaces sit where the scenario says.
+/// collision surfaces sit where the scenario says (ray casts see the outlines instead).
 constexpr double kSkin_m = b2_polygonRadius;
 /// Khepera IV closed-loop speed limit: ±1200 libkhepera units ≈ 0.814 m/s.
 constexpr double kMaxWheelSpeed_mps = 0.8138;
@@ -71,6 +71,8 @@ struct World::Impl {
   explicit Impl(const Scenario& s, std::uint64_t seed);
 
   // build.cpp
+  /// Stores the true (sharp-cornered) outline of a polygon fixture; returns its user-data tag.
+  std::uintptr_t add_outline(double hx, double hy, double cx, double cy);
   void build_walls();
   void build_box();
   void build_goal();
@@ -85,6 +87,8 @@ struct World::Impl {
 
   // ir.cpp
   void init_ir_rays();
+  double ray_distance(b2Fixture* f, const b2Vec2& origin,
+                      const b2Vec2 (&ends)[detail::kIrRaysPerSensor]) const;
   IrReadings read_ir(const detail::RobotState& r);
 
   bool box_touches_goal() const;
@@ -99,6 +103,9 @@ struct World::Impl {
   b2PolygonShape goal_shape;
   b2Transform goal_xf;
   std::vector<detail::Anchor> anchors;
+  /// True outlines of the polygon fixtures (body frame), which the IR sees: the fixtures
+  /// themselves are one skin smaller with rounded corners.
+  std::vector<b2PolygonShape> outlines;
   std::vector<detail::RobotState> robots;
   /// IR sensor origins and ray directions in the robot frame; scratch list of nearby fixtures.
   b2Vec2 ir_origins[IrReadings::kCount];
