@@ -130,6 +130,13 @@ TEST(ScenarioErrors, FovOutOfRange) {
                     4, "overhead.intrinsics.fx_px", "outside (1°, 179°)");
 }
 
+TEST(ScenarioErrors, PartialIntrinsics) {
+  expect_text_error("overhead:\n  intrinsics:\n    cx_px: 900\n", 3, "overhead.intrinsics.cx_px",
+                    "given without fx_px");
+  expect_text_error("overhead:\n  intrinsics:\n    fx_px: 900\n", 3, "overhead.intrinsics.fy_px",
+                    "fy_px must be > 0");
+}
+
 TEST(ScenarioErrors, CameraSeesNoneOfTheArena) {
   // Line 3: looking away from the arena (towards −y from behind its bottom edge).
   expect_text_error(R"(overhead:

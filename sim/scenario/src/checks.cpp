@@ -84,7 +84,14 @@ struct Checker {
     const Intrinsics& in = s.overhead.intrinsics;
     const std::string p = "overhead.intrinsics.";
     if (in.fx_px <= 0.0) {
-      if (in.fy_px > 0.0) error(p + "fy_px", "fy_px given without fx_px");
+      // Without fx_px everything follows from hfov_deg: stray values would be ignored.
+      for (const auto& [key, value] : {std::pair{"fy_px", in.fy_px}, std::pair{"cx_px", in.cx_px},
+                                       std::pair{"cy_px", in.cy_px}}) {
+        if (value != 0.0) {
+          error(p + key, std::string(key) + " given without fx_px (give fx_px, fy_px, cx_px and " +
+                             "cy_px together, or hfov_deg alone)");
+        }
+      }
       return;
     }
     if (in.fy_px <= 0.0) error(p + "fy_px", "fx_px is given, so fy_px must be > 0 too");
