@@ -48,4 +48,15 @@ void BM_WorldStep(benchmark::State& state) {
 }
 BENCHMARK(BM_WorldStep)->Arg(2)->Arg(10)->Arg(100)->Unit(benchmark::kMicrosecond);
 
+// The same without IR reads, to show what the rays cost.
+void BM_WorldStepNoIr(benchmark::State& state) {
+  const int robots = static_cast<int>(state.range(0));
+  World w(bench_scenario(robots), 1);
+  for (int i = 0; i < robots; ++i) w.set_wheel_speeds(i, 0.1, i < 2 ? 0.1 : 0.12);
+  for (int i = 0; i < 100; ++i) w.step();
+  for (auto _ : state) w.step();
+  state.counters["robots"] = robots;
+}
+BENCHMARK(BM_WorldStepNoIr)->Arg(2)->Arg(10)->Arg(100)->Unit(benchmark::kMicrosecond);
+
 }  // namespace
