@@ -25,6 +25,7 @@ function(coop_add_fuzzer name)
 endfunction()
 
 coop_add_fuzzer(fuzz_scenario LIBS coop::scenario)
+coop_add_fuzzer(fuzz_datagram LIBS coop::net)
 
 # The list tools/fuzz.sh runs: one "name path" line per fuzzer.
 get_property(fuzzers GLOBAL PROPERTY coop_fuzzers)
