@@ -34,8 +34,12 @@ void distort(const Coeffs& k, double x, double y, double& xd, double& yd, double
 }  // namespace
 
 cv::Point2d undistort_normalised(cv::Point2d target, const cv::Mat& dist) {
+  return undistort_normalised(target, target, dist);
+}
+
+cv::Point2d undistort_normalised(cv::Point2d target, cv::Point2d guess, const cv::Mat& dist) {
   const Coeffs k = coeffs(dist);
-  double x = target.x, y = target.y;
+  double x = guess.x, y = guess.y;
   for (int i = 0; i < 50; ++i) {
     double xd, yd, J[4];
     distort(k, x, y, xd, yd, J);
@@ -58,11 +62,17 @@ LensWarp::LensWarp(const CameraModel& camera)
   // Undistorted position of every frame pixel, in pixels relative to the principal point.
   cv::Mat ux(h, w, CV_32F), uy(h, w, CV_32F);
   double u_min = 1e9, u_max = -1e9, v_min = 1e9, v_max = -1e9;
+  // Newton from the neighbouring pixel's solution converges in two or three steps.
+  cv::Point2d row_start((0 - cx) / fx, (0 - cy) / fy);
   for (int v = 0; v < h; ++v) {
     auto* px = ux.ptr<float>(v);
     auto* py = uy.ptr<float>(v);
+    cv::Point2d guess = row_start;
     for (int u = 0; u < w; ++u) {
-      const cv::Point2d p = undistort_normalised({(u - cx) / fx, (v - cy) / fy}, camera.dist);
+      const cv::Point2d p =
+          undistort_normalised({(u - cx) / fx, (v - cy) / fy}, guess, camera.dist);
+      guess = p;
+      if (u == 0) row_start = p;
       const double du = fx * p.x, dv = fy * p.y;
       px[u] = static_cast<float>(du);
       py[u] = static_cast<float>(dv);

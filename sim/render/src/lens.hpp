@@ -33,6 +33,8 @@ class LensWarp {
 /// Inverts OpenCV's distortion: distorted normalised (xd, yd) → undistorted (x, y), by Newton's
 /// method (converges to 1e-12 where the lens model does not fold).
 cv::Point2d undistort_normalised(cv::Point2d distorted, const cv::Mat& dist);
+/// The same from a starting guess (e.g. the neighbouring pixel's solution).
+cv::Point2d undistort_normalised(cv::Point2d distorted, cv::Point2d guess, const cv::Mat& dist);
 
 /// Zero-mean Gaussian pixel noise from a pre-generated field, shifted by a seeded random offset
 /// each frame (drawing fresh normals per frame costs several milliseconds).

@@ -7,7 +7,7 @@
 namespace coop::sim::render {
 namespace {
 
-constexpr double kTile_m = 0.3048;  // 12 in vinyl floor tiles
+constexpr double kTile_m = 0.6096;  // 2 ft floor tiles: few vertices (the eyes pay per vertex)
 constexpr double kTape_m = 0.05;    // boundary tape width
 constexpr double kWallThickness_m = 0.019;
 constexpr Rgb8 kTape{215, 185, 60};
@@ -58,7 +58,7 @@ void floor_tiles(MeshBuilder& m, const RoomBounds& room, Rgb8 base) {
   const int ny = static_cast<int>(std::ceil((room.y_max - room.y_min) / kTile_m));
   const double x0 = std::floor(room.x_min / kTile_m) * kTile_m;
   const double y0 = std::floor(room.y_min / kTile_m) * kTile_m;
-  constexpr int kSub = 2;  // vertices per tile side: enough for a smooth mottle
+  constexpr int kSub = 1;  // quads per tile side (vertex count is what the eyes pay for)
   for (int i = 0; i <= nx; ++i) {
     for (int j = 0; j <= ny; ++j) {
       const double tone = 1.0 + 0.022 * lattice(i + 1000, j - 1000);

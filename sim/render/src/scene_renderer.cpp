@@ -67,8 +67,10 @@ struct SceneRenderer::Impl {
   RenderContext::Impl& gl;
   Scenario scenario;
   CameraModel overhead;
-  LensWarp lens;
-  SensorNoise noise;
+  // The lens map costs tens of milliseconds: built on first use, so eye-only users skip it.
+  std::unique_ptr<LensWarp> lens_warp;
+  std::unique_ptr<SensorNoise> noise_field;  // also built on first use
+  std::uint64_t noise_seed;
   RenderTarget overhead_target;
   std::vector<RenderTarget> eye_targets;  // one per robot, created on first use
   std::vector<std::uint32_t> eye_seq;
@@ -87,16 +89,26 @@ struct SceneRenderer::Impl {
       : gl(context.impl()),
         scenario(sc),
         overhead(overhead_camera_model(sc.overhead)),
-        lens(overhead),
-        noise(cv::Size(overhead.width_px, overhead.height_px), sc.overhead.noise_sd, seed) {
+        noise_seed(seed) {
     gl.make_current();
-    overhead_target = RenderTarget(lens.pinhole_size().width, lens.pinhole_size().height);
     solids = Mesh(build_static_solids(sc).vertices());
     box = Mesh(build_box(sc.box).vertices());
     box_patches = Mesh(build_box_patches(sc.box).vertices());
     goal = Mesh(build_goal(sc.goal).vertices());
     robot = Mesh(build_robot(sc.robot_model).vertices());
     rebuild_decals();
+  }
+
+  const LensWarp& lens() {
+    if (!lens_warp) lens_warp = std::make_unique<LensWarp>(overhead);
+    return *lens_warp;
+  }
+
+  SensorNoise& noise() {
+    if (!noise_field)
+      noise_field = std::make_unique<SensorNoise>(cv::Size(overhead.width_px, overhead.height_px),
+                                                  scenario.overhead.noise_sd, noise_seed);
+    return *noise_field;
   }
 
   void rebuild_decals() {
@@ -173,11 +185,12 @@ struct SceneRenderer::Impl {
   }
 
   const cv::Mat& render_pinhole(const WorldSnapshot& snap, const OverheadOptions& opt) {
+    const cv::Size size = lens().pinhole_size();
     gl.make_current();
-    const cv::Size size = lens.pinhole_size();
+    if (overhead_target.width() == 0) overhead_target = RenderTarget(size.width, size.height);
     overhead_target.bind();
     const cv::Matx44d vp =
-        projection(lens.pinhole_K(), size.width, size.height, overhead.near_m, overhead.far_m) *
+        projection(lens().pinhole_K(), size.width, size.height, overhead.near_m, overhead.far_m) *
         view(overhead);
     draw(vp, snap, opt.draw_box, opt.draw_robots);
     rgba.create(size, CV_8UC4);
@@ -226,7 +239,7 @@ const CameraModel& SceneRenderer::overhead_model() const {
 }
 
 PinholeView SceneRenderer::overhead_pinhole_view() const {
-  return PinholeView{impl_->lens.pinhole_K(), impl_->lens.pinhole_size()};
+  return PinholeView{impl_->lens().pinhole_K(), impl_->lens().pinhole_size()};
 }
 
 const Scenario& SceneRenderer::scenario() const {
@@ -242,14 +255,15 @@ void SceneRenderer::render_overhead(const WorldSnapshot& snapshot, cv::Mat& out,
                                     const OverheadOptions& options) {
   Impl& m = *impl_;
   const cv::Mat& rgba = m.render_pinhole(snapshot, options);
-  if (options.lens && !m.lens.identity()) {
-    m.lens.apply(rgba, m.warped);
+  const LensWarp& lens = m.lens();
+  if (options.lens && !lens.identity()) {
+    lens.apply(rgba, m.warped);
     cv::cvtColor(m.warped, out, cv::COLOR_RGBA2BGR);
-  } else if (m.lens.identity()) {
+  } else if (lens.identity()) {
     cv::cvtColor(rgba, out, cv::COLOR_RGBA2BGR);
   } else {
     // No lens asked for on a distorted camera: the central frame-sized crop of the pinhole view.
-    const cv::Matx33d& K = m.lens.pinhole_K();
+    const cv::Matx33d& K = lens.pinhole_K();
     const int x0 = static_cast<int>(std::lround(K(0, 2) - m.overhead.K(0, 2)));
     const int y0 = static_cast<int>(std::lround(K(1, 2) - m.overhead.K(1, 2)));
     const cv::Rect roi = cv::Rect(x0, y0, m.overhead.width_px, m.overhead.height_px) &
@@ -262,7 +276,7 @@ void SceneRenderer::render_overhead(const WorldSnapshot& snapshot, cv::Mat& out,
   if (options.noise) {
     if (m.scenario.overhead.blur_sigma_px > 0.0)
       cv::GaussianBlur(out, out, cv::Size(0, 0), m.scenario.overhead.blur_sigma_px);
-    if (m.noise.active()) m.noise.apply(out);
+    if (m.noise().active()) m.noise().apply(out);
   }
 }
 

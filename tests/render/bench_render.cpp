@@ -1,0 +1,160 @@
+// Render costs: the overhead camera's GL render + readback, the full Observer frame (lens remap,
+// noise), a robot's eye, context creation, and process start-up. Medians with
+// --benchmark_repetitions=N --benchmark_report_aggregates_only=true.
+#include <benchmark/benchmark.h>
+
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cstdlib>
+#include <cstring>
+
+#include "render_fixture.hpp"
+
+extern char** environ;
+
+namespace coop::sim::render::test {
+namespace {
+
+// Start-up probe: run as a child with COOP_RENDER_STARTUP_PROBE set, the process creates a
+// context, renders one eye frame and exits, before Google Benchmark's main runs.
+const bool kProbe = [] {
+  if (std::getenv("COOP_RENDER_STARTUP_PROBE") == nullptr) return false;
+  {
+    RenderContext ctx;
+    const Scenario sc = arena1();
+    SceneRenderer r(ctx, sc);
+    WorldSnapshot s = snapshot_of(sc);
+    s.robots[0].pose = Pose2{1.8, 1.2, deg(90)};
+    benchmark::DoNotOptimize(r.render_eye(s, 0));
+  }
+  std::_Exit(0);
+}();
+
+RenderContext& shared_context() {
+  static RenderContext ctx;
+  return ctx;
+}
+
+WorldSnapshot open_view(const Scenario& sc) {
+  WorldSnapshot s = snapshot_of(sc);
+  s.robots[0].pose = Pose2{1.6, 0.3, deg(90)};  // box and goal ahead, not blocked
+  return s;
+}
+
+void BM_OverheadRenderReadback1080p(benchmark::State& state) {
+  Scenario sc = arena1();
+  sc.overhead.intrinsics.distortion = Distortion{};
+  SceneRenderer r(shared_context(), sc);
+  const WorldSnapshot s = snapshot_of(sc);
+  for (int i = 0; i < 3; ++i) r.render_overhead_rgba(s);  // warm-up: shader compilation
+  for (auto _ : state) benchmark::DoNotOptimize(r.render_overhead_rgba(s).data);
+}
+BENCHMARK(BM_OverheadRenderReadback1080p)->Unit(benchmark::kMillisecond);
+
+void BM_OverheadFrameNoLens(benchmark::State& state) {
+  Scenario sc = arena1();
+  sc.overhead.intrinsics.distortion = Distortion{};
+  SceneRenderer r(shared_context(), sc);
+  const WorldSnapshot s = snapshot_of(sc);
+  cv::Mat out;
+  for (int i = 0; i < 3; ++i) r.render_overhead(s, out);
+  for (auto _ : state) {
+    r.render_overhead(s, out);
+    benchmark::DoNotOptimize(out.data);
+  }
+}
+BENCHMARK(BM_OverheadFrameNoLens)->Unit(benchmark::kMillisecond);
+
+void BM_OverheadFrameFull(benchmark::State& state) {
+  const Scenario sc = arena1();  // lab lens + noise SD 2
+  SceneRenderer r(shared_context(), sc);
+  const WorldSnapshot s = snapshot_of(sc);
+  cv::Mat out;
+  for (int i = 0; i < 3; ++i) r.render_overhead(s, out);
+  for (auto _ : state) {
+    r.render_overhead(s, out);
+    benchmark::DoNotOptimize(out.data);
+  }
+  state.counters["pinhole_w"] = r.overhead_pinhole_view().size.width;
+  state.counters["pinhole_h"] = r.overhead_pinhole_view().size.height;
+}
+BENCHMARK(BM_OverheadFrameFull)->Unit(benchmark::kMillisecond);
+
+void BM_Eye192x144(benchmark::State& state) {
+  const Scenario sc = arena1();
+  SceneRenderer r(shared_context(), sc);
+  const WorldSnapshot s = open_view(sc);
+  ImageRgb img;
+  for (int i = 0; i < 3; ++i) r.render_eye(s, 0, img);
+  for (auto _ : state) {
+    r.render_eye(s, 0, img);
+    benchmark::DoNotOptimize(img.rgb.data());
+  }
+}
+BENCHMARK(BM_Eye192x144)->Unit(benchmark::kMicrosecond);
+
+// Both eyes then one overhead frame: one control period's camera work with two robots.
+void BM_TwoEyesAndOverhead(benchmark::State& state) {
+  const Scenario sc = arena1();
+  SceneRenderer r(shared_context(), sc);
+  WorldSnapshot s = open_view(sc);
+  s.robots[1].pose = Pose2{2.2, 0.3, deg(90)};
+  ImageRgb img;
+  cv::Mat out;
+  for (int i = 0; i < 3; ++i) r.render_overhead(s, out);
+  for (auto _ : state) {
+    r.render_eye(s, 0, img);
+    r.render_eye(s, 1, img);
+    r.render_overhead(s, out);
+    benchmark::DoNotOptimize(out.data);
+  }
+}
+BENCHMARK(BM_TwoEyesAndOverhead)->Unit(benchmark::kMillisecond);
+
+// A second context in a warm process, a renderer for Arena 1 (lens map included) and the first
+// (cold) frame of each camera.
+void BM_ContextAndRendererCreation(benchmark::State& state) {
+  const Scenario sc = arena1();
+  for (auto _ : state) {
+    RenderContext ctx;
+    SceneRenderer r(ctx, sc);
+    const WorldSnapshot s = open_view(sc);
+    benchmark::DoNotOptimize(r.render_eye(s, 0));
+    benchmark::DoNotOptimize(r.render_overhead(s).data);
+  }
+}
+BENCHMARK(BM_ContextAndRendererCreation)->Unit(benchmark::kMillisecond)->Iterations(5);
+
+// A fresh process (exec of this binary, libOSMesa loaded): context, renderer, one eye frame.
+void BM_ProcessStartup(benchmark::State& state) {
+  char self[4096];
+  const ssize_t n = readlink("/proc/self/exe", self, sizeof self - 1);
+  if (n <= 0) {
+    state.SkipWithError("no /proc/self/exe");
+    return;
+  }
+  self[n] = '\0';
+  setenv("COOP_RENDER_STARTUP_PROBE", "1", 1);
+  for (auto _ : state) {
+    pid_t pid = 0;
+    char* argv[] = {self, nullptr};
+    if (posix_spawn(&pid, self, nullptr, nullptr, argv, environ) != 0) {
+      state.SkipWithError("posix_spawn failed");
+      break;
+    }
+    int status = 0;
+    waitpid(pid, &status, 0);
+    if (!WIFEXITED(status) || WEXITSTATUS(status) != 0) {
+      state.SkipWithError("probe failed");
+      break;
+    }
+  }
+  unsetenv("COOP_RENDER_STARTUP_PROBE");
+}
+BENCHMARK(BM_ProcessStartup)->Unit(benchmark::kMillisecond)->Iterations(5)->UseRealTime();
+
+}  // namespace
+}  // namespace coop::sim::render::test

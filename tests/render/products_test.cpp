@@ -1,0 +1,117 @@
+// The time-lapse picture and the video writer.
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/videoio.hpp>
+
+#include "coop/sim/geometry.hpp"
+#include "coop/sim/render/time_lapse.hpp"
+#include "render_fixture.hpp"
+
+namespace coop::sim::render::test {
+namespace {
+
+std::filesystem::path temp_file(const std::string& name) {
+  return std::filesystem::temp_directory_path() /
+         ("coop_render_" + std::to_string(::getpid()) + "_" + name);
+}
+
+// A trial in which the box slides across the Observer's view (no frame overlaps another),
+// pushed by the two robots behind it.
+std::vector<WorldSnapshot> sliding_box(const Scenario& sc, int n) {
+  std::vector<WorldSnapshot> out;
+  for (int k = 0; k < n; ++k) {
+    WorldSnapshot s = snapshot_of(sc);
+    const double t = static_cast<double>(k) / (n - 1);
+    s.box.pose = Pose2{0.8 + 2.1 * t, 2.4 - 1.35 * t, deg(57)};
+    for (int i = 0; i < 2; ++i) {
+      const Vec2 p = to_world(s.box.pose, i == 0 ? -0.2 : 0.2, 0.14);
+      s.robots[i].pose = Pose2{p.x, p.y, s.box.pose.theta - deg(90)};
+    }
+    out.push_back(s);
+  }
+  return out;
+}
+
+TEST(TimeLapse, EveryIntervalLeavesItsBoxInThePicture) {
+  const Scenario sc = arena1();
+  SceneRenderer r(context(), sc);
+  const auto trial = sliding_box(sc, 5);
+  OverheadOptions empty;
+  empty.draw_box = false;
+  empty.draw_robots = false;
+  for (bool with_background : {true, false}) {
+    SCOPED_TRACE(with_background ? "background" : "median");
+    TimeLapse lapse;
+    if (with_background) lapse.set_background(r.render_overhead(trial[0], empty));
+    for (const auto& s : trial) lapse.add(r.render_overhead(s));
+    const cv::Mat picture = lapse.compose();
+    if (std::getenv("COOP_RENDER_KEEP") != nullptr)
+      cv::imwrite(with_background ? "/tmp/lapse_bg.png" : "/tmp/lapse_median.png", picture);
+    // Every frame's markers are in the picture, ghosts reddish, the last one fully red.
+    const cv::Mat reddish = hsv_mask(picture, 170, 10, 40, 60);
+    const cv::Mat full_red = hsv_mask(picture, 170, 10, 215, 120);  // a ghost is paler
+    for (std::size_t k = 0; k < trial.size(); ++k) {
+      SCOPED_TRACE("frame " + std::to_string(k));
+      for (const Vec3& m : marker_centres(sc.box, trial[k].box.pose)) {
+        const cv::Point2d p = r.overhead_model().project(m);
+        const cv::Point px(static_cast<int>(std::lround(p.x)), static_cast<int>(std::lround(p.y)));
+        EXPECT_GT(reddish.at<std::uint8_t>(px), 0);
+        EXPECT_EQ(full_red.at<std::uint8_t>(px) > 0, k + 1 == trial.size());
+      }
+    }
+    // The final frame is drawn fully opaque: its box region equals the frame.
+    const cv::Mat last = r.render_overhead(trial.back());
+    const cv::Point2d m =
+        r.overhead_model().project(Vec3{trial.back().box.pose.x, trial.back().box.pose.y, 0.183});
+    const cv::Rect patch(static_cast<int>(m.x) - 3, static_cast<int>(m.y) - 3, 7, 7);
+    EXPECT_LT(cv::norm(picture(patch), last(patch), cv::NORM_INF), 12.0);
+  }
+}
+
+TEST(TimeLapse, ThinsFramesAndWritesPng) {
+  TimeLapseOptions opt;
+  opt.max_frames = 4;
+  TimeLapse lapse(opt);
+  for (int k = 0; k < 9; ++k) lapse.add(cv::Mat(40, 60, CV_8UC3, cv::Scalar::all(10 * k)));
+  EXPECT_LE(lapse.frame_count(), 4);
+  EXPECT_GE(lapse.frame_count(), 2);
+  const auto path = temp_file("lapse.png");
+  lapse.write_png(path.string());
+  const cv::Mat back = cv::imread(path.string());
+  EXPECT_EQ(back.size(), cv::Size(60, 40));
+  std::filesystem::remove(path);
+  EXPECT_THROW(TimeLapse().compose(), std::logic_error);
+  EXPECT_THROW(lapse.write_png("/nonexistent-dir/x.png"), std::runtime_error);
+}
+
+TEST(VideoRecorder, WritesAnMjpgAviThatReadsBack) {
+  const Scenario sc = arena1();
+  SceneRenderer r(context(), sc);
+  const auto trial = sliding_box(sc, 6);
+  const auto path = temp_file("trial.avi");
+  {
+    VideoRecorder video(path.string(), 10.0, cv::Size(1920, 1080));
+    for (const auto& s : trial) video.write(r.render_overhead(s));
+    EXPECT_EQ(video.frame_count(), 6);
+    EXPECT_THROW(video.write(cv::Mat(10, 10, CV_8UC3)), std::invalid_argument);
+  }
+  cv::VideoCapture in(path.string());
+  ASSERT_TRUE(in.isOpened());
+  int frames = 0;
+  cv::Mat f;
+  while (in.read(f)) {
+    EXPECT_EQ(f.size(), cv::Size(1920, 1080));
+    ++frames;
+  }
+  EXPECT_EQ(frames, 6);
+  std::filesystem::remove(path);
+  EXPECT_THROW(VideoRecorder("/nonexistent-dir/x.avi", 10.0, cv::Size(64, 48)), std::runtime_error);
+}
+
+}  // namespace
+}  // namespace coop::sim::render::test
