@@ -60,3 +60,15 @@ void BM_WorldStepNoIr(benchmark::State& state) {
 BENCHMARK(BM_WorldStepNoIr)->Arg(2)->Arg(10)->Arg(100)->Unit(benchmark::kMicrosecond);
 
 }  // namespace
+
+namespace {
+
+// What a consumer pays to look at the world once (box-goal distance test included).
+void BM_Snapshot(benchmark::State& state) {
+  World w(bench_scenario(static_cast<int>(state.range(0))), 1);
+  for (int i = 0; i < 100; ++i) w.step();
+  for (auto _ : state) benchmark::DoNotOptimize(w.snapshot());
+}
+BENCHMARK(BM_Snapshot)->Arg(2)->Unit(benchmark::kMicrosecond);
+
+}  // namespace
