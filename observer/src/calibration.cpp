@@ -85,11 +85,12 @@ std::vector<cv::Point3f> floor_board_points(const FloorBoard& floor) {
   std::vector<cv::Point3f> board = chessboard_points(floor.board);
   if (floor.reversed) std::reverse(board.begin(), board.end());
   const double c = std::cos(floor.yaw_rad), s = std::sin(floor.yaw_rad);
+  const double col = floor.column_sign < 0 ? -1.0 : 1.0;
   // Double precision until the end: a corner 5 m from the origin keeps sub-millimetre accuracy.
   std::vector<cv::Point3f> out;
   for (const cv::Point3f& p : board) {
-    const double x = floor.origin_m.x + c * p.x - s * p.y;
-    const double y = floor.origin_m.y + s * p.x + c * p.y;
+    const double x = floor.origin_m.x + c * p.x - s * col * p.y;
+    const double y = floor.origin_m.y + s * p.x + c * col * p.y;
     out.emplace_back(static_cast<float>(x), static_cast<float>(y), 0.f);
   }
   return out;
@@ -113,21 +114,37 @@ CameraCalibration calibrate_intrinsics(const std::vector<std::vector<cv::Point2f
   return cal;
 }
 
-void solve_floor_pose(CameraCalibration& cal, const std::vector<cv::Point2f>& corners,
-                      const FloorBoard& floor) {
-  const std::vector<cv::Point3f> object = floor_board_points(floor);
-  if (corners.size() != object.size())
+int solve_floor_pose(CameraCalibration& cal, const std::vector<cv::Point2f>& corners,
+                     const FloorBoard& floor) {
+  const std::size_t n = static_cast<std::size_t>(floor.board.inner_corners.area());
+  if (corners.size() != n)
     throw std::invalid_argument("solve_floor_pose: " + std::to_string(corners.size()) +
-                                " corners for a board of " + std::to_string(object.size()));
-  cv::Vec3d rvec, tvec;
-  if (!cv::solvePnP(object, corners, cal.camera_matrix, cal.distortion, rvec, tvec, false,
-                    cv::SOLVEPNP_ITERATIVE))
-    throw std::runtime_error("solve_floor_pose: solvePnP found no pose");
-  cv::solvePnPRefineLM(object, corners, cal.camera_matrix, cal.distortion, rvec, tvec);
-  cal.rvec = rvec;
-  cal.tvec = tvec;
-  cal.has_floor = true;
-  cal.floor_rms_px = reprojection_rms(object, corners, cal, rvec, tvec);
+                                " corners for a board of " + std::to_string(n));
+  // A board seen in a mirror looks the same: only the camera's side of the plane tells the
+  // columns' direction.
+  const std::vector<int> signs =
+      floor.column_sign == 0 ? std::vector<int>{1, -1} : std::vector<int>{floor.column_sign};
+  for (int sign : signs) {
+    FloorBoard fb = floor;
+    fb.column_sign = sign;
+    const std::vector<cv::Point3f> object = floor_board_points(fb);
+    cv::Vec3d rvec, tvec;
+    if (!cv::solvePnP(object, corners, cal.camera_matrix, cal.distortion, rvec, tvec, false,
+                      cv::SOLVEPNP_ITERATIVE))
+      throw std::runtime_error("solve_floor_pose: solvePnP found no pose");
+    cv::solvePnPRefineLM(object, corners, cal.camera_matrix, cal.distortion, rvec, tvec);
+    cv::Matx33d r;
+    cv::Rodrigues(rvec, r);
+    const double camera_z = -(r.t() * tvec)[2];
+    if (camera_z <= 0.0) continue;
+    cal.rvec = rvec;
+    cal.tvec = tvec;
+    cal.has_floor = true;
+    cal.floor_rms_px = reprojection_rms(object, corners, cal, rvec, tvec);
+    return sign;
+  }
+  throw std::runtime_error("solve_floor_pose: the camera would be below the floor (column_sign " +
+                           std::to_string(floor.column_sign) + ")");
 }
 
 void save_calibration(const CameraCalibration& cal, const std::string& path) {

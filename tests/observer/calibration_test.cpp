@@ -118,10 +118,31 @@ TEST(FloorBoard, CornersFollowOriginYawAndOrder) {
   EXPECT_NEAR(p[1].x, 1.0, 1e-6);  // rows run along +y when yaw is 90°
   EXPECT_NEAR(p[1].y, 2.1, 1e-6);
   EXPECT_NEAR(p[4].x, 0.9, 1e-6);  // the next row is at −x
+  fb.column_sign = -1;             // rows still along +y, the next row now at +x
+  p = floor_board_points(fb);
+  EXPECT_NEAR(p[4].x, 1.1, 1e-6);
+  EXPECT_NEAR(p[1].y, 2.1, 1e-6);
+  fb.column_sign = 0;
   fb.reversed = true;
   p = floor_board_points(fb);
   EXPECT_NEAR(p[11].y, 2.0, 1e-6);
   EXPECT_NEAR(p[11].x, 1.0, 1e-6);
+}
+
+TEST(FloorBoard, ColumnDirectionFollowsFromTheCameraBeingAbove) {
+  const CameraCalibration truth = arena1_camera();
+  for (int sign : {1, -1}) {
+    FloorBoard fb{ChessboardSpec{{9, 6}, 0.08}, {1.2, 1.6}, 0.4, false, sign};
+    const std::vector<cv::Point2f> px = project(truth, floor_board_points(fb));
+    CameraCalibration cal = truth;
+    cal.has_floor = false;
+    fb.column_sign = 0;
+    EXPECT_EQ(solve_floor_pose(cal, px, fb), sign);
+    EXPECT_LT(cal.floor_rms_px, 1e-3);
+    EXPECT_NEAR(FloorMapper(cal).camera_position().z, 2.90, 1e-4);
+    fb.column_sign = -sign;  // the wrong one, forced
+    EXPECT_THROW(solve_floor_pose(cal, px, fb), std::runtime_error);
+  }
 }
 
 // The whole chain on analytic corners: several board views with 0.1 px corner noise →

@@ -24,12 +24,17 @@ std::vector<cv::Point3f> chessboard_points(const ChessboardSpec& spec);
 
 /// Where a board lies on the floor. The floor frame is the scenario's world frame (x, y on the
 /// floor, z up, metres). The detector may report the corners in either of two orders (the board
-/// turned by 180°): check the first corner on an overlay and set `reversed` if needed.
+/// turned by 180°): check the first corner on an overlay and set `reversed` if needed. Which
+/// way the columns run (left or right of the rows) follows from the camera being above the
+/// floor: solve_floor_pose finds it when column_sign is 0.
 struct FloorBoard {
   ChessboardSpec board;
   cv::Point2d origin_m;   ///< floor position of the first reported corner
   double yaw_rad = 0.0;   ///< direction of the board's rows (corner 0 → 1) from floor +x, CCW
   bool reversed = false;  ///< the reported corners run last-to-first
+  /// +1: successive rows lie at yaw + 90° (CCW), −1: at yaw − 90°; 0: whichever puts the
+  /// camera above the floor (floor_board_points takes 0 as +1).
+  int column_sign = 0;
 };
 
 /// Floor-frame positions (z = 0) of a floor board's corners, in the detector's order.
@@ -51,9 +56,11 @@ struct CameraCalibration {
 CameraCalibration calibrate_intrinsics(const std::vector<std::vector<cv::Point2f>>& views,
                                        cv::Size image_size, const ChessboardSpec& spec);
 
-/// The floor plane's pose from one view of a board lying on the floor (solvePnP, iterative).
-void solve_floor_pose(CameraCalibration& cal, const std::vector<cv::Point2f>& corners,
-                      const FloorBoard& floor);
+/// The floor plane's pose from one view of a board lying on the floor (solvePnP, iterative, then
+/// Levenberg–Marquardt). Returns the column sign used. Throws std::runtime_error if the camera
+/// ends up below the floor with the column sign given.
+int solve_floor_pose(CameraCalibration& cal, const std::vector<cv::Point2f>& corners,
+                     const FloorBoard& floor);
 
 void save_calibration(const CameraCalibration& cal, const std::string& path);
 

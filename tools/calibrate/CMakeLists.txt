@@ -1,0 +1,7 @@
+# coop-calibrate: camera intrinsics from checkerboard photos and the floor plane from one board
+# lying on the floor.
+if(COOP_ROBOT_ONLY)
+  return()
+endif()
+add_executable(coop-calibrate main.cpp)
+target_link_libraries(coop-calibrate PRIVATE coop::observer coop::options)
