@@ -1,0 +1,32 @@
+// The experiments' stop conditions (SPEC section 6), evaluated on ground truth and on the
+// Observer's latest frame.
+#pragma once
+
+#include <string>
+
+#include "coop/platform/types.hpp"
+#include "coop/sim/scenario.hpp"
+#include "coop/sim/world.hpp"
+
+namespace coop::trial {
+
+struct StopCheck {
+  bool stop = false;
+  std::string reason;  ///< which condition held
+};
+
+/// Midpoint of the two markers within `within_px` of the goal point (all three detected).
+bool centroid_within_px(const ObserverPoints& points, double within_px);
+
+/// Robot `index` is docked at the box on the side away from the goal, facing it (ground truth):
+/// touching the box, beside its long side, heading within kDockedFacingToleranceRad of the
+/// inward normal.
+bool robot_docked_correct_side(const sim::Scenario& scenario, const sim::WorldSnapshot& snapshot,
+                               int index);
+
+/// The scenario's stop condition. `frame` is the Observer's latest frame (nullptr if none yet);
+/// the pixel condition is checked on it.
+StopCheck check_stop(const sim::Scenario& scenario, const sim::WorldSnapshot& snapshot,
+                     const ObserverPoints* frame);
+
+}  // namespace coop::trial

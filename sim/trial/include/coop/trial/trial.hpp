@@ -1,0 +1,82 @@
+// The closed loop of one trial: physics at timing.physics_hz, one Controller per robot ticked at
+// timing.control_hz with the simulated time, robot eyes rendered at eye.rate_hz, the Observer's
+// frames rendered at observer.rate_hz, run through the real pipeline and written to the board
+// the robots read; stop conditions; per-frame records for the metrics.
+#pragma once
+
+#include <cstdint>
+#include <functional>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "coop/sim/scenario.hpp"
+#include "coop/trial/placement.hpp"
+#include "coop/trial/record.hpp"
+
+namespace coop::trial {
+
+/// Controllers of docked robots (experiments A–D) start here: REPOSITION creeps the last
+/// millimetres to contact and squares up, then hands over to READY TO PUSH.
+constexpr BehaviorState kDockedInitialState = BehaviorState::kReposition;
+
+/// Exp E's "docked on the correct side": touching the box, centre beside its long side (not
+/// past an end), on the side away from the goal, heading within this angle of the box normal.
+constexpr double kDockedFacingToleranceRad = 0.5236;  // 30°
+
+struct TrialOptions {
+  int trial = 0;                           ///< trial index; the trial seed is base + index
+  std::optional<std::uint64_t> base_seed;  ///< default: the scenario's experiment.seed
+  /// Media for people; each is written to `media_stem` + suffix when set and the stem is
+  /// non-empty: "_video.avi" (Observer view), "_timelapse.png", "_overlay.png" (last frame's
+  /// detections; with video, the video shows the overlay too).
+  std::string media_stem;
+  bool video = false;
+  bool timelapse = false;
+  bool overlay = false;
+  double timelapse_interval_s = 10.0;  ///< simulated seconds between time-lapse frames
+  /// Called now and then with the simulated time (for progress); may be empty.
+  std::function<void(double sim_time_s)> progress;
+};
+
+/// Host seconds spent in each part of the loop (for the benchmark and `coop run`).
+struct LoopTimes {
+  double overhead_render_s = 0;  ///< Observer frames: GL, lens remap, noise
+  double detect_s = 0;           ///< Observer pipeline
+  double eye_render_s = 0;       ///< robot eyes
+  double control_s = 0;          ///< controller ticks, excluding their eye renders
+  double physics_s = 0;          ///< world steps and stop checks
+};
+
+struct TrialOutput {
+  TrialRecord record;
+  TrialTrace trace;
+  std::vector<RobotTransition> transitions;
+  std::vector<std::string> media_files;  ///< what was written
+  std::uint64_t trajectory_hash = 0;     ///< hash of the world state at every Observer frame
+  std::uint64_t physics_steps = 0;
+  int eye_frames = 0;  ///< eye frames rendered, all robots
+  LoopTimes times;
+};
+
+/// The seed of trial `index` with base seed `base` (the documented rule: base + index).
+inline std::uint64_t trial_seed(std::uint64_t base, int index) {
+  return base + static_cast<std::uint64_t>(index);
+}
+
+/// The name a scenario's records carry: experiment.name, else the file's stem.
+std::string scenario_label(const sim::Scenario& scenario);
+
+/// Runs one trial. A placement that cannot be drawn throws PlacementError; anything the trial
+/// itself throws propagates (the caller records it as an error).
+TrialOutput run_trial(const sim::Scenario& scenario, const TrialOptions& options);
+
+/// Writes record (JSON, one line), trace and transitions as `stem` + ".json", "_trace.csv",
+/// "_transitions.csv"; creates the folder. Returns the paths.
+std::vector<std::string> save_trial(const TrialOutput& output, const std::string& stem);
+
+/// Where a trial's files go inside a results folder: DIR/trials/<scenario>/trial_<K>.
+std::string trial_stem(const std::string& results_dir, const std::string& scenario_label,
+                       int trial);
+
+}  // namespace coop::trial

@@ -1,0 +1,313 @@
+#include "coop/trial/trial.hpp"
+
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <memory>
+#include <stdexcept>
+
+#include <opencv2/imgcodecs.hpp>
+
+#include "coop/behaviors/controller.hpp"
+#include "coop/net/link.hpp"
+#include "coop/observer/board.hpp"
+#include "coop/observer/detector.hpp"
+#include "coop/platform/sim/backend.hpp"
+#include "coop/sim/geometry.hpp"
+#include "coop/sim/render/scene_renderer.hpp"
+#include "coop/sim/render/time_lapse.hpp"
+#include "coop/sim/world.hpp"
+#include "coop/trial/rng.hpp"
+#include "coop/trial/stop.hpp"
+#include "coop/trial/trial_metrics.hpp"
+
+namespace coop::trial {
+namespace {
+
+// Seed streams of one trial: each consumer gets its own, derived from the trial seed.
+enum Stream : std::uint64_t { kPlacement = 0, kWorld = 1, kRender = 2, kController = 16 };
+
+// One OSMesa context per process: creation compiles shaders (tens of ms); trials reuse it.
+sim::render::RenderContext& render_context() {
+  static sim::render::RenderContext context;
+  return context;
+}
+
+// A periodic event on the physics step grid: due at steps round(n · physics_hz / rate_hz).
+class StepSchedule {
+ public:
+  StepSchedule(double physics_hz, double rate_hz) : ratio_(physics_hz / rate_hz) {
+    if (!(rate_hz > 0) || !(physics_hz > 0)) throw std::invalid_argument("rates must be positive");
+  }
+  bool due(std::uint64_t step) {
+    if (static_cast<double>(step) + 1e-9 < next_) return false;
+    ++count_;
+    next_ = std::round(static_cast<double>(count_) * ratio_);
+    return true;
+  }
+
+ private:
+  double ratio_;
+  double next_ = 0.0;
+  std::uint64_t count_ = 0;
+};
+
+double seconds_since(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+std::uint64_t mix_hash(std::uint64_t h, std::uint64_t v) {
+  h ^= v + 0x9E3779B97F4A7C15ull + (h << 6) + (h >> 2);
+  return h;
+}
+
+TraceSample sample_of(const sim::Scenario& sc, const sim::WorldSnapshot& snap,
+                      const ObserverPoints& pts) {
+  TraceSample s;
+  s.time_s = snap.time_s;
+  s.marker_a = pts.marker_a;
+  s.marker_b = pts.marker_b;
+  s.goal = pts.goal;
+  s.box = snap.box.pose;
+  const auto m = sim::marker_centres(sc.box, snap.box.pose);
+  s.markers = {sim::Vec2{m[0].x, m[0].y}, sim::Vec2{m[1].x, m[1].y}};
+  s.goal_truth = sim::Vec2{snap.goal.x, snap.goal.y};
+  for (const sim::RobotSnapshot& r : snap.robots) s.robots.push_back(r.pose);
+  return s;
+}
+
+}  // namespace
+
+std::string scenario_label(const sim::Scenario& sc) {
+  if (!sc.experiment.name.empty()) return sc.experiment.name;
+  const std::string stem = std::filesystem::path(sc.source_file).stem().string();
+  return stem.empty() ? std::string("scenario") : stem;
+}
+
+std::string trial_stem(const std::string& results_dir, const std::string& label, int trial) {
+  return (std::filesystem::path(results_dir) / "trials" / safe_file_name(label) /
+          ("trial_" + std::to_string(trial)))
+      .string();
+}
+
+TrialOutput run_trial(const sim::Scenario& scenario, const TrialOptions& opt) {
+  const auto wall_start = std::chrono::steady_clock::now();
+  const std::uint64_t seed =
+      trial_seed(opt.base_seed.value_or(scenario.experiment.seed), opt.trial);
+  const Placement placement = draw_placement(scenario, derive_seed(seed, kPlacement));
+  const sim::Scenario sc = apply_placement(scenario, placement);
+
+  sim::World world(sc, derive_seed(seed, kWorld));
+  sim::render::SceneRenderer renderer(render_context(), sc, derive_seed(seed, kRender));
+  observer::Detector detector(sc.observer);
+  observer::ObserverBoard board;
+  platform_sim::StatusBoard statuses;
+
+  std::vector<int> ids;
+  for (const sim::RobotConfig& rc : sc.robots) ids.push_back(rc.id);
+  std::unique_ptr<net::LoopbackNetwork> network;
+  if (sc.observer.use_network)
+    network = std::make_unique<net::LoopbackNetwork>(ids, [&world] { return world.time_s(); });
+
+  // Robots: devices bound to the world; the Observer and peers through the board or UDP.
+  std::vector<std::unique_ptr<platform_sim::SimPeerLink>> local_links;
+  std::vector<std::unique_ptr<platform_sim::SimRobot>> robots;
+  std::vector<Controller> controllers;
+  TrialOutput out;
+  const platform_sim::EyeRenderFn eye = [&renderer, &out](const sim::WorldSnapshot& snap, int i,
+                                                          ImageRgb& img) {
+    const auto t0 = std::chrono::steady_clock::now();
+    renderer.render_eye(snap, i, img);
+    out.times.eye_render_s += seconds_since(t0);
+  };
+  for (std::size_t i = 0; i < sc.robots.size(); ++i) {
+    const int id = sc.robots[i].id;
+    ObserverFeed* feed = &board;
+    PeerLink* link = nullptr;
+    if (network) {
+      feed = &network->observer_feed(id);
+      link = &network->peer_link(id);
+    } else {
+      local_links.push_back(std::make_unique<platform_sim::SimPeerLink>(statuses, world, id));
+      link = local_links.back().get();
+    }
+    robots.push_back(
+        std::make_unique<platform_sim::SimRobot>(world, static_cast<int>(i), eye, feed, link));
+    controllers.emplace_back(sc.behavior, id, derive_seed(seed, kController + i),
+                             placement.docked ? kDockedInitialState : BehaviorState::kSearch);
+  }
+
+  // Media for people.
+  const bool media = !opt.media_stem.empty();
+  if (media)
+    std::filesystem::create_directories(std::filesystem::path(opt.media_stem).parent_path());
+  std::unique_ptr<sim::render::VideoRecorder> video;
+  std::unique_ptr<sim::render::TimeLapse> timelapse;
+  if (media && opt.timelapse) {
+    timelapse = std::make_unique<sim::render::TimeLapse>();
+    sim::render::OverheadOptions bg;
+    bg.draw_box = bg.draw_robots = bg.noise = false;
+    timelapse->set_background(renderer.render_overhead(world.snapshot(), bg));
+  }
+  double next_timelapse_s = 0.0;
+
+  TrialRecord& rec = out.record;
+  rec.scenario = scenario_label(scenario);
+  rec.scenario_file = scenario.source_file;
+  rec.trial = opt.trial;
+  rec.seed = seed;
+  rec.placement_attempts = placement.attempts;
+  rec.start_box = placement.box;
+  rec.start_goal = placement.goal;
+  rec.arena_size = sim::Vec2{sc.arena.width_m, sc.arena.length_m};
+  rec.box_size = sim::Vec2{sc.box.length_m, sc.box.width_m};
+  rec.goal_size = sim::Vec2{sc.goal.size_x_m, sc.goal.size_y_m};
+
+  StepSchedule control(sc.timing.physics_hz, sc.timing.control_hz);
+  StepSchedule frames(sc.timing.physics_hz, sc.observer.rate_hz);
+  cv::Mat frame;
+  observer::Detections last;
+  bool have_frame = false;
+  int valid_frames = 0;
+  std::uint32_t seq = 0;
+  std::uint64_t hash = 0;
+  StopCheck stop;
+  double last_progress_s = 0.0;
+
+  for (;;) {
+    const std::uint64_t step = world.snapshot().step;
+    const double now = world.time_s();
+    if (frames.due(step)) {
+      const sim::WorldSnapshot snap = world.snapshot();
+      auto t0 = std::chrono::steady_clock::now();
+      renderer.render_overhead(snap, frame);
+      out.times.overhead_render_s += seconds_since(t0);
+      t0 = std::chrono::steady_clock::now();
+      last = detector.detect(frame, ++seq, now);
+      out.times.detect_s += seconds_since(t0);
+      have_frame = true;
+      const ObserverPoints pts = last.points();
+      board.publish(pts);
+      if (network) network->publisher().publish(pts);
+      if (pts.marker_a.valid && pts.marker_b.valid && pts.goal.valid) ++valid_frames;
+      out.trace.samples.push_back(sample_of(sc, snap, pts));
+      hash = mix_hash(hash, world.state_hash());
+      if (media && opt.video) {
+        if (!video)
+          video = std::make_unique<sim::render::VideoRecorder>(opt.media_stem + "_video.avi",
+                                                               sc.observer.rate_hz, frame.size());
+        video->write(opt.overlay ? observer::draw_overlay(frame, last) : frame);
+      }
+      if (timelapse && now + 1e-9 >= next_timelapse_s) {
+        timelapse->add(frame);
+        next_timelapse_s += opt.timelapse_interval_s;
+      }
+    }
+    if (control.due(step)) {
+      const auto t0 = std::chrono::steady_clock::now();
+      const double eyes_before = out.times.eye_render_s;
+      for (std::size_t i = 0; i < controllers.size(); ++i)
+        controllers[i].tick(now, robots[i]->robot());
+      out.times.control_s += seconds_since(t0) - (out.times.eye_render_s - eyes_before);
+    }
+    const auto t_phys = std::chrono::steady_clock::now();
+    world.step();
+    ++out.physics_steps;
+
+    const sim::WorldSnapshot snap = world.snapshot();
+    const ObserverPoints latest = have_frame ? last.points() : ObserverPoints{};
+    stop = check_stop(sc, snap, have_frame ? &latest : nullptr);
+    out.times.physics_s += seconds_since(t_phys);
+    if (stop.stop) break;
+    if (world.time_s() >= sc.experiment.time_limit_s) {
+      stop.reason = "time limit";
+      break;
+    }
+    if (opt.progress && world.time_s() - last_progress_s >= 10.0) {
+      last_progress_s = world.time_s();
+      opt.progress(last_progress_s);
+    }
+  }
+
+  // The final instant, so paths and metrics end where the trial ended.
+  const sim::WorldSnapshot end = world.snapshot();
+  {
+    renderer.render_overhead(end, frame);
+    last = detector.detect(frame, ++seq, end.time_s);
+    out.trace.samples.push_back(sample_of(sc, end, last.points()));
+    hash = mix_hash(hash, world.state_hash());
+    if (timelapse) timelapse->add(frame);
+  }
+
+  rec.outcome = stop.stop ? Outcome::kSuccess : Outcome::kTimeout;
+  rec.stop_reason = stop.reason;
+  rec.sim_time_s = end.time_s;
+  rec.observer_frames = static_cast<int>(seq);
+  rec.observer_valid_fraction = seq ? static_cast<double>(valid_frames) / seq : 0.0;
+  const TrialMetrics metrics =
+      compute_trial_metrics(sc, renderer.overhead_model(), out.trace, end.time_s);
+  rec.observer = metrics.observer;
+  rec.truth = metrics.truth;
+
+  // Behaviour statistics, all robots pooled.
+  double total = 0.0;
+  for (std::size_t i = 0; i < controllers.size(); ++i) {
+    const Controller& c = controllers[i];
+    for (int s = 0; s < kBehaviorStateCount && s < static_cast<int>(c.time_in_state_s().size());
+         ++s) {
+      rec.time_share[static_cast<std::size_t>(s)] +=
+          c.time_in_state_s()[static_cast<std::size_t>(s)];
+      total += c.time_in_state_s()[static_cast<std::size_t>(s)];
+    }
+    for (const Transition& t : c.transitions()) {
+      out.transitions.push_back(RobotTransition{sc.robots[i].id, t});
+      if (t.stimulus == "start") continue;  // the initial entry is not a transition
+      rec.transitions_into[static_cast<std::size_t>(t.to)]++;
+      rec.transitions_total++;
+    }
+    out.eye_frames += static_cast<int>(robots[i]->camera().frames_rendered());
+  }
+  if (total > 0)
+    for (double& s : rec.time_share) s /= total;
+
+  if (video) {
+    video->close();
+    out.media_files.push_back(opt.media_stem + "_video.avi");
+  }
+  if (timelapse) {
+    timelapse->write_png(opt.media_stem + "_timelapse.png");
+    out.media_files.push_back(opt.media_stem + "_timelapse.png");
+  }
+  if (media && opt.overlay) {
+    const std::string path = opt.media_stem + "_overlay.png";
+    if (!cv::imwrite(path, observer::draw_overlay(frame, last)))
+      throw std::runtime_error(path + ": cannot write");
+    out.media_files.push_back(path);
+  }
+  out.trajectory_hash = hash;
+  rec.wall_time_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
+  return out;
+}
+
+std::vector<std::string> save_trial(const TrialOutput& out, const std::string& stem) {
+  std::filesystem::create_directories(std::filesystem::path(stem).parent_path());
+  std::vector<std::string> files;
+  write_trace_csv(out.trace, stem + "_trace.csv");
+  files.push_back(stem + "_trace.csv");
+  write_transitions_csv(out.transitions, stem + "_transitions.csv");
+  files.push_back(stem + "_transitions.csv");
+  // The record last, written then renamed: its presence means the trial's files are complete.
+  const std::string path = stem + ".json", tmp = path + ".tmp";
+  {
+    std::ofstream f(tmp);
+    f << record_to_json(out.record) << '\n';
+    if (!f) throw std::runtime_error(tmp + ": cannot write");
+  }
+  std::filesystem::rename(tmp, path);
+  files.push_back(path);
+  return files;
+}
+
+}  // namespace coop::trial

@@ -1,0 +1,57 @@
+// The `coop` tool's commands (one file each) and their shared option parsing.
+#pragma once
+
+#include <cstdint>
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "coop/sim/scenario_loader.hpp"
+
+namespace coop::cli {
+
+/// A usage error: bad or unknown option. Printed with the usage line, exit code 2.
+class UsageError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+/// Options shared by `run` and `batch`.
+struct CommonOptions {
+  std::vector<std::string> scenarios;
+  std::vector<sim::Override> overrides;
+  std::vector<std::string> override_texts;  ///< as given, to pass on to workers
+  std::optional<std::uint64_t> seed;
+  std::string out_dir;
+};
+
+struct RunOptions {
+  CommonOptions common;
+  int trial = 0;
+  bool video = false, timelapse = false, overlay = false;
+  bool quiet = false;
+  /// Worker mode (set by `batch`): media go to DIR/plots, nothing is printed but errors.
+  bool worker = false;
+};
+
+struct BatchOptions {
+  CommonOptions common;
+  std::optional<int> trials;  ///< per scenario; default: each scenario's experiment.trials
+  int jobs = 1;
+  int timelapse_trials = 3;  ///< first trials of each scenario that also write a time-lapse
+  bool progress_bar = true;  ///< on a terminal
+};
+
+RunOptions parse_run(const std::vector<std::string>& args);
+BatchOptions parse_batch(const std::vector<std::string>& args);
+
+int cmd_run(const RunOptions& options);
+int cmd_batch(const BatchOptions& options, const std::string& self_exe);
+/// Re-makes records.jsonl/.csv, summary.md/.csv and the plots from DIR's per-trial files.
+int cmd_summarize(const std::string& dir);
+
+/// Loads a scenario with overrides; ScenarioError propagates (file:line:column message).
+sim::Scenario load(const std::string& path, const std::vector<sim::Override>& overrides);
+
+}  // namespace coop::cli

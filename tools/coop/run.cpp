@@ -1,0 +1,93 @@
+// `coop run`: one trial, its files, and a short report.
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+
+#include "cli.hpp"
+#include "coop/trial/trial.hpp"
+
+namespace coop::cli {
+namespace {
+
+std::string fmt(double v, const char* unit, int decimals = 2) {
+  if (!std::isfinite(v)) return "–";
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.*f%s", decimals, v, unit);
+  return buf;
+}
+
+void print_metrics(const char* source, const trial::MetricSet& m) {
+  std::printf("  %-9s time %s  PE %s  AD %s  CAD %s  final distance %s\n", source,
+              fmt(m.completion_time_s, " s").c_str(), fmt(m.path_efficiency, "", 4).c_str(),
+              fmt(m.angular_displacement_deg, "°").c_str(), fmt(m.cumulative_ad_deg, "°").c_str(),
+              fmt(m.final_distance_mm, " mm", 1).c_str());
+}
+
+// A trial that could not run still leaves a record, so a batch never loses it.
+void save_error_record(const sim::Scenario& sc, const RunOptions& o, const std::string& what) {
+  trial::TrialOutput out;
+  out.record.scenario = trial::scenario_label(sc);
+  out.record.scenario_file = sc.source_file;
+  out.record.trial = o.trial;
+  out.record.seed = trial::trial_seed(o.common.seed.value_or(sc.experiment.seed), o.trial);
+  out.record.outcome = trial::Outcome::kError;
+  out.record.stop_reason = what;
+  trial::save_trial(out, trial::trial_stem(o.common.out_dir, out.record.scenario, o.trial));
+}
+
+}  // namespace
+
+int cmd_run(const RunOptions& o) {
+  const sim::Scenario sc = load(o.common.scenarios.front(), o.common.overrides);
+  const std::string label = trial::scenario_label(sc);
+  trial::TrialOptions topt;
+  topt.trial = o.trial;
+  topt.base_seed = o.common.seed;
+  topt.video = o.video;
+  topt.timelapse = o.timelapse;
+  topt.overlay = o.overlay;
+  if (o.video || o.timelapse || o.overlay) {
+    // Workers put pictures beside the batch's plots; a single run beside its records.
+    const std::filesystem::path dir = o.worker ? std::filesystem::path(o.common.out_dir) / "plots"
+                                               : std::filesystem::path(o.common.out_dir);
+    topt.media_stem =
+        (dir / (trial::safe_file_name(label) + "_trial_" + std::to_string(o.trial))).string();
+  }
+  trial::TrialOutput out;
+  try {
+    out = trial::run_trial(sc, topt);
+  } catch (const std::exception& e) {
+    save_error_record(sc, o, e.what());
+    throw;
+  }
+  const std::vector<std::string> files =
+      trial::save_trial(out, trial::trial_stem(o.common.out_dir, label, o.trial));
+  if (o.quiet) return 0;
+  const trial::TrialRecord& r = out.record;
+  std::printf(
+      "%s trial %d (seed %llu): %s — %s after %.1f s simulated (%.2f s wall, %.0f× real time)\n",
+      label.c_str(), r.trial, static_cast<unsigned long long>(r.seed), trial::to_string(r.outcome),
+      r.stop_reason.c_str(), r.sim_time_s, r.wall_time_s,
+      r.sim_time_s / std::max(1e-9, r.wall_time_s));
+  print_metrics("Observer", r.observer);
+  print_metrics("truth", r.truth);
+  std::printf("  %d transitions; time share:", r.transitions_total);
+  for (int i = 0; i < kBehaviorStateCount; ++i)
+    if (r.time_share[static_cast<std::size_t>(i)] > 0.0005)
+      std::printf(" %s %.1f%%", coop::to_string(static_cast<BehaviorState>(i)),
+                  100 * r.time_share[static_cast<std::size_t>(i)]);
+  std::printf("\n");
+  const trial::LoopTimes& t = out.times;
+  std::printf(
+      "  host time: Observer render %.2f s, detect %.2f s, eyes %.2f s (%d frames), control %.2f "
+      "s, "
+      "physics %.2f s (%llu steps)\n",
+      t.overhead_render_s, t.detect_s, t.eye_render_s, out.eye_frames, t.control_s, t.physics_s,
+      static_cast<unsigned long long>(out.physics_steps));
+  for (const std::string& f : files) std::printf("  wrote %s\n", f.c_str());
+  for (const std::string& f : out.media_files) std::printf("  wrote %s\n", f.c_str());
+  return 0;
+}
+
+}  // namespace coop::cli
