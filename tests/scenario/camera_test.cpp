@@ -16,8 +16,8 @@ TEST(CameraModel, IntrinsicsFromFov) {
   const PinholeIntrinsics k = resolve_intrinsics(in);
   EXPECT_NEAR(k.fx_px, 1000.0, 1e-9);
   EXPECT_NEAR(k.fy_px, 1000.0, 1e-9);
-  EXPECT_DOUBLE_EQ(k.cx_px, 500.0);
-  EXPECT_DOUBLE_EQ(k.cy_px, 250.0);
+  EXPECT_DOUBLE_EQ(k.cx_px, 499.5);
+  EXPECT_DOUBLE_EQ(k.cy_px, 249.5);
 }
 
 // Looking along +y, horizontally: world x is image right, world z image up.
@@ -29,11 +29,11 @@ TEST(CameraModel, AxesFollowOpenCv) {
   cam.intrinsics.height_px = 500;
   cam.intrinsics.hfov_rad = 2.0 * std::atan(0.5);
   const auto centre = *project_to_image(cam, {0.0, 2.0, 1.0});
-  EXPECT_NEAR(centre[0], 500.0, 1e-9);
-  EXPECT_NEAR(centre[1], 250.0, 1e-9);
+  EXPECT_NEAR(centre[0], 499.5, 1e-9);
+  EXPECT_NEAR(centre[1], 249.5, 1e-9);
   const auto right_up = *project_to_image(cam, {0.2, 2.0, 1.2});
-  EXPECT_NEAR(right_up[0], 500.0 + 1000.0 * 0.1, 1e-9);
-  EXPECT_NEAR(right_up[1], 250.0 - 1000.0 * 0.1, 1e-9);
+  EXPECT_NEAR(right_up[0], 499.5 + 1000.0 * 0.1, 1e-9);
+  EXPECT_NEAR(right_up[1], 249.5 - 1000.0 * 0.1, 1e-9);
   EXPECT_FALSE(project_to_image(cam, {0.0, -1.0, 1.0}).has_value());  // behind
 }
 

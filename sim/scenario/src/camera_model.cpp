@@ -38,8 +38,9 @@ PinholeIntrinsics resolve_intrinsics(const Intrinsics& in) {
   } else {
     out.fx_px = 0.5 * in.width_px / std::tan(0.5 * in.hfov_rad);
     out.fy_px = out.fx_px;
-    out.cx_px = 0.5 * in.width_px;
-    out.cy_px = 0.5 * in.height_px;
+    // Pixel centres at whole coordinates (OpenCV), as the renderer does.
+    out.cx_px = 0.5 * (in.width_px - 1);
+    out.cy_px = 0.5 * (in.height_px - 1);
   }
   return out;
 }

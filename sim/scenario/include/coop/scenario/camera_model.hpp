@@ -13,7 +13,7 @@
 namespace coop::sim {
 
 /// fx, fy, cx, cy in pixels: as given, or from the horizontal FOV (square pixels, principal
-/// point at width/2, height/2) when fx_px is 0.
+/// point at ((width − 1)/2, (height − 1)/2), like sim/render) when fx_px is 0.
 struct PinholeIntrinsics {
   double fx_px = 0.0, fy_px = 0.0, cx_px = 0.0, cy_px = 0.0;
 };
