@@ -249,8 +249,16 @@ int Controller::ir_diff() const {
          static_cast<int>(ir_.value[IrReadings::kFrontRight]);
 }
 
-bool Controller::docked() const {
-  return ir_front() > params_.max_ir_threshold && std::abs(ir_diff()) <= params_.ir_diff_threshold;
+bool Controller::docked(double slack) const {
+  if (ir_front() <= params_.max_ir_threshold - slack) return false;
+  if (std::abs(ir_diff()) <= params_.ir_diff_threshold + slack) return true;
+  // A diagonal that sees only the floor looks past the box's end: square-up by the diagonals
+  // is impossible there, and the front sensor says we are at the box.
+  // A high other diagonal means the robot is turned toward it: not square, keep squaring.
+  const int left = ir_.value[IrReadings::kFrontLeft];
+  const int right = ir_.value[IrReadings::kFrontRight];
+  return std::min(left, right) < params_.ir_edge_level &&
+         std::max(left, right) <= params_.ir_edge_max_diagonal + slack;
 }
 
 void Controller::save_ir_baseline() {

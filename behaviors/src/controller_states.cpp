@@ -45,24 +45,26 @@ void Controller::tick_reposition(double now_s) {
   if (phase_ == Phase::kWait && now_s < phase_deadline_s_) return;
   phase_ = Phase::kMain;
   const int diff = ir_diff();
-  if (std::abs(diff) > params_.ir_diff_threshold) {
-    // The nearer side reads higher: turn towards it to face the box square. Near square the
-    // readings differ less: shorter pulses, so the robot does not swing past the band.
+  if (ir_front() <= params_.max_ir_threshold) {
+    // Not yet close: creep on, steering gently toward the nearer (higher) diagonal.
+    const double u = std::min(0.5, std::max(-0.5, diff / 1000.0));
+    drive(params_.creep_speed_mps * (1.0 - u), params_.creep_speed_mps * (1.0 + u));
+  } else if (docked()) {
+    enter(BehaviorState::kReadyToPush, "IR front > max, FL ~ FR", now_s);
+  } else {
+    // Close: square up with turn pulses toward the higher side. Near square the readings
+    // differ less: shorter pulses, so the robot does not swing past the band.
     const double v = diff > 0 ? params_.turn_speed_mps : -params_.turn_speed_mps;
     const double scale = std::min(1.0, std::max(0.3, std::abs(diff) / 500.0));
     drive(-v, v);
     phase_ = Phase::kPulse;
     phase_deadline_s_ = now_s + scale * params_.reposition_pulse_s;
-  } else if (ir_front() > params_.max_ir_threshold) {
-    enter(BehaviorState::kReadyToPush, "IR front > max, FL ~ FR", now_s);
-  } else {
-    drive(params_.creep_speed_mps, params_.creep_speed_mps);
   }
 }
 
 void Controller::tick_ready(double now_s) {
   drive(0.0, 0.0);
-  if (!docked()) {
+  if (!docked(params_.ir_hysteresis)) {
     enter(BehaviorState::kReposition, "not docked", now_s);
     return;
   }

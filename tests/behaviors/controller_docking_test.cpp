@@ -81,8 +81,10 @@ TEST(Reposition, DockedSquareIsReadyToPush) {
   rig.run_for(0.3);
   EXPECT_EQ(rig.state(), BehaviorState::kReposition);
   // Creeping forward while the front reading is below the contact threshold.
-  EXPECT_NEAR(rig.robot.wheels().left_mps, rig.params.creep_speed_mps, 1e-12);
-  EXPECT_NEAR(rig.robot.wheels().right_mps, rig.params.creep_speed_mps, 1e-12);
+  EXPECT_NEAR(rig.robot.wheels().left_mps, rig.params.creep_speed_mps, 1e-3);
+  EXPECT_NEAR(rig.robot.wheels().right_mps, rig.params.creep_speed_mps, 1e-3);
+  // FR a little higher: steering gently right while creeping.
+  EXPECT_GT(rig.robot.wheels().left_mps, rig.robot.wheels().right_mps);
   test::set_docked(rig.robot);
   rig.tick();
   EXPECT_EQ(rig.state(), BehaviorState::kReadyToPush);
@@ -104,6 +106,33 @@ TEST(Reposition, JerksTowardsTheNearerSide) {
   EXPECT_TRUE(rig.run_until([&] { return rig.robot.wheels().left_mps > 0.0; }, 0.5));
   EXPECT_LT(rig.robot.wheels().right_mps, 0.0);
   EXPECT_EQ(rig.state(), BehaviorState::kReposition);
+}
+
+TEST(Reposition, DocksAtTheBoxEndWhereOneDiagonalSeesTheFloor) {
+  Rig rig;
+  rig.robot.set_front_ir(90, 950, 430);         // the box ends left of us
+  rig.robot.observer().marker_b.valid = false;  // hold READY TO PUSH
+  rig.start(BehaviorState::kReposition);
+  rig.tick();
+  rig.tick();
+  EXPECT_EQ(rig.state(), BehaviorState::kReadyToPush);
+  // But turned toward the box (the other diagonal very high): keep squaring.
+  Rig turned;
+  turned.robot.set_front_ir(90, 950, 700);
+  turned.start(BehaviorState::kReposition);
+  turned.run_for(0.5);
+  EXPECT_EQ(turned.state(), BehaviorState::kReposition);
+}
+
+TEST(ReadyToPush, HysteresisKeepsItDocked) {
+  Rig rig;
+  test::set_docked(rig.robot);
+  rig.robot.observer().marker_b.valid = false;  // wait in READY
+  rig.start(BehaviorState::kReadyToPush);
+  rig.tick();
+  rig.robot.set_front_ir(980, static_cast<int>(rig.params.max_ir_threshold) - 10, 900);
+  rig.run_for(0.5);
+  EXPECT_EQ(rig.state(), BehaviorState::kReadyToPush);
 }
 
 TEST(Reposition, TimeoutBacksOff) {

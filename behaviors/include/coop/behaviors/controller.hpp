@@ -109,7 +109,9 @@ class Controller {
   int ir_front() const;
   int ir_front_max() const;  ///< largest of front-left, front and front-right
   int ir_diff() const;       ///< IR_FL − IR_FR
-  bool docked() const;       ///< IR_FRONT > max and |IR_FL − IR_FR| ≤ δ
+  /// IR_FRONT > max and |IR_FL − IR_FR| ≤ δ (or a diagonal sees past the box's end); `slack`
+  /// widens both bands (hysteresis once docked).
+  bool docked(double slack = 0.0) const;
   void save_ir_baseline();
   bool box_moved() const;  ///< a front IR changed by more than ir_change_threshold
   bool any_peer(Status status) const;

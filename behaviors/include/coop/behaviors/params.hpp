@@ -46,10 +46,14 @@ struct BehaviorParams {
   double search_heading_tolerance_rad = 0.35;  ///< SEARCH: bearing error small enough to drive on
   double search_min_move_px = 4.0;     ///< SEARCH: displacement needed to trust a heading estimate
   double wrong_side_margin_px = 10.0;  ///< wrong-side test: goal this far off the box axis, pixels
-  double reposition_pulse_s = 0.15;    ///< REPOSITION: one squaring turn pulse
-  double settle_s = 0.5;         ///< after a push: let the box stop before reading the Observer
-  double observer_wait_s = 5.0;  ///< wait this long for valid Observer points, then give up
-  double align_yield_s = 3.0;    ///< ALIGN: after yielding, leave the peer this long to start
+  double ir_hysteresis = 30.0;         ///< READY TO PUSH stays docked within this IR slack
+  double ir_edge_level = 130.0;        ///< a diagonal IR below this sees past the box's end
+  double ir_edge_max_diagonal =
+      550.0;                         ///< docked at the box's end: the other diagonal at most this
+  double reposition_pulse_s = 0.15;  ///< REPOSITION: one squaring turn pulse
+  double settle_s = 0.5;             ///< after a push: let the box stop before reading the Observer
+  double observer_wait_s = 5.0;      ///< wait this long for valid Observer points, then give up
+  double align_yield_s = 3.0;        ///< ALIGN: after yielding, leave the peer this long to start
   double progress_min_px = 2.0;  ///< change of Δ or box distance that counts as progress, pixels
   int backoff_stuck_count = 3;   ///< BACKOFFs in a row (no docking between) that lead to JERK
   double go_around_timeout_s = 60.0;  ///< GO AROUND BOX gives up (→ SEARCH) after this
