@@ -1,10 +1,12 @@
 // coop-observe: runs the Observer's colour-blob pipeline on a webcam, a video or an image folder
 // and writes every frame's detections as CSV (and optionally the overlay as video or images).
+#include <chrono>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <memory>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -14,6 +16,7 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/videoio.hpp>
 
+#include "coop/net/link.hpp"
 #include "coop/observer/config_io.hpp"
 #include "coop/observer/detector.hpp"
 #include "source.hpp"
@@ -35,11 +38,15 @@ const char* kUsage =
     "  --overlay-video FILE overlay video (MJPG; .avi)\n"
     "  --overlay-dir DIR    overlay images, one PNG per frame\n"
     "  --fps N              frame rate of an image folder and of the overlay video (default 10)\n"
-    "  --max-frames N       stop after N frames (a camera runs until stopped otherwise)\n";
+    "  --max-frames N       stop after N frames (a camera runs until stopped otherwise)\n"
+    "  --publish HOST:PORT  send each frame's points to a robot over UDP (repeatable)\n"
+    "  --key FILE           pre-shared key for --publish (64 hex digits, docs/khepera4.md)\n";
 
 struct Args {
   std::string input, scenario, config, csv, overlay_video, overlay_dir;
   std::vector<std::string> sets;
+  std::vector<std::string> publish;
+  std::string key;
   double fps = 10.0;
   long max_frames = -1;
 };
@@ -76,6 +83,10 @@ Args parse(int argc, char** argv) {
         a.fps = std::stod(value());
       else if (k == "--max-frames")
         a.max_frames = std::stol(value());
+      else if (k == "--publish")
+        a.publish.push_back(value());
+      else if (k == "--key")
+        a.key = value();
       else if (k == "--help" || k == "-h") {
         std::cout << kUsage;
         std::exit(0);
@@ -89,6 +100,7 @@ Args parse(int argc, char** argv) {
   if (!a.scenario.empty() && !a.config.empty())
     usage_error("give --scenario or --config, not both");
   if (!(a.fps > 0.0)) usage_error("--fps must be positive");
+  if (!a.publish.empty() && a.key.empty()) usage_error("--publish needs --key");
   return a;
 }
 
@@ -139,12 +151,30 @@ int run(const Args& a) {
   write_header(out, config);
   if (!a.overlay_dir.empty()) std::filesystem::create_directories(a.overlay_dir);
 
+  // Robots read the points over UDP; stamps are on this program's monotonic clock.
+  const auto t0 = std::chrono::steady_clock::now();
+  const net::Clock clock = [t0] {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  };
+  std::unique_ptr<net::ObserverPublisher> publisher;
+  if (!a.publish.empty()) {
+    std::vector<net::Endpoint> to;
+    for (const std::string& p : a.publish) to.push_back(net::parse_endpoint(p));
+    publisher.reset(new net::ObserverPublisher(to, net::load_key_file(a.key), clock));
+  }
+
   cv::VideoWriter video;
   cv::Mat frame;
   double t = 0.0;
   long n = 0, markers_seen = 0;
   while ((a.max_frames < 0 || n < a.max_frames) && source->next(frame, t)) {
+    const double captured_s = clock();
     const observer::Detections d = detector.detect(frame, static_cast<std::uint32_t>(n + 1), t);
+    if (publisher) {
+      ObserverPoints p = d.points();
+      p.stamp_s = captured_s;
+      publisher->publish(p);
+    }
     char head[64];
     std::snprintf(head, sizeof head, "%ld,%.4f", n, t);
     out << head;
