@@ -25,6 +25,17 @@ std::string strip_comment(const std::string& s) {
   return s;
 }
 
+bool known_top_key(const std::string& key) {
+  static const char* const kKeys[] = {"robot_id",    "key_file", "observer_listen", "observer_host",
+                                      "peer_listen", "peers",    "log_file",        "tick_hz",
+                                      "duration_s",  "seed",     "initial_state",   "marker_rgb",
+                                      "camera"};
+  for (const char* k : kKeys) {
+    if (key == k) return true;
+  }
+  return false;
+}
+
 std::string unquote(const std::string& v) {
   if (v.size() >= 2 &&
       ((v.front() == '"' && v.back() == '"') || (v.front() == '\'' && v.back() == '\''))) {
@@ -152,6 +163,10 @@ class Parser {
         if (!value.empty()) fail(key, "the behavior block takes indented key: value lines");
         in_behavior = true;
         continue;
+      }
+      if (!known_top_key(key)) {
+        fail(key,
+             key == "behaviour" ? "unknown key (the block is spelled 'behavior')" : "unknown key");
       }
       if (value.empty()) fail(key, "missing value");
       top(rf, key, value);
