@@ -143,7 +143,7 @@ class KheperaRobot {
   KheperaConfig config_;
   Clock clock_;
   knet_dev_s* dev_ = nullptr;
-  mutable std::mutex dev_mutex_;  // dsPIC calls from the control and watchdog threads
+  mutable std::mutex dev_mutex_;        // dsPIC calls from the control and watchdog threads
   std::atomic<bool> stopped_{false};    // stop begun: commands are ignored from here on
   std::atomic<bool> stop_done_{false};  // shutdown sequence completed
   std::atomic<bool> watchdog_tripped_{false};
