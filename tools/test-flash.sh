@@ -42,7 +42,9 @@ ssh-keygen -q -t ed25519 -N '' -f "$tmp/host_key"
 ssh-keygen -q -t ed25519 -N '' -f "$tmp/client_key"
 cp "$tmp/client_key.pub" "$tmp/authorized_keys"
 chmod 600 "$tmp/authorized_keys"
-mkdir -p /run/sshd "$tmp/robot-home"
+mkdir -p "$tmp/robot-home"
+# sshd running as root wants its privilege-separation folder.
+[ "$(id -u)" -ne 0 ] || mkdir -p /run/sshd
 cat > "$tmp/sshd_config" <<CONF
 Port $port
 ListenAddress 127.0.0.1
