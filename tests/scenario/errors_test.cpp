@@ -246,6 +246,8 @@ TEST(ScenarioErrors, BadSet) {
         load_scenario_text("robots: [{id: 0}]\n", "t.yaml", {parse_override("robots.3.id=1")});
       },
       "--set", 0, "robots.3", "no such list entry");
+  expect_error([] { load_scenario_text("", "t.yaml", {parse_override("robots.0.id=1")}); }, "--set",
+               0, "robots.0", "the list has 0 entries");
   // Descending into a plain value.
   expect_error(
       [] {

@@ -232,8 +232,8 @@ void apply_override(Node& root, const std::string& key_path, const std::string& 
   for (const std::string& part : split_path(key_path)) {
     if (part.empty()) throw ScenarioError(set_at.file, 0, 0, key_path, "empty key in path");
     walked += (walked.empty() ? "" : ".") + part;
-    if (node->is_seq()) {
-      if (!is_index(part) || std::stoul(part) >= node->children.size()) {
+    if (node->is_seq() || (node->is_null() && is_index(part))) {
+      if (!node->is_seq() || !is_index(part) || std::stoul(part) >= node->children.size()) {
         throw ScenarioError(set_at.file, 0, 0, walked,
                             "no such list entry (the list has " +
                                 std::to_string(node->children.size()) + " entries, from 0)");
