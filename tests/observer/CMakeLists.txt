@@ -13,3 +13,9 @@ if(TARGET coop-observe AND TARGET coop-calibrate)
 endif()
 
 coop_add_benchmark(bench_observer SOURCES bench_observer.cpp LIBS coop::observer)
+
+# Against the simulator's rendered frames (when the renderer and the scenario loader are built).
+if(TARGET coop_render AND TARGET coop_scenario)
+  coop_add_test(observer_rendered_test SOURCES rendered_test.cpp
+                LIBS coop::observer coop::render coop::scenario)
+endif()
