@@ -1,0 +1,117 @@
+// The per-trial randomiser: seeded, reproducible, collision-free, and loud when it cannot place.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "coop/sim/scenario_loader.hpp"
+#include "coop/trial/placement.hpp"
+
+namespace coop::trial {
+namespace {
+
+// Exp D style: box pose and goal random over most of Arena 1, robots docked behind the box.
+sim::Scenario random_d() {
+  return sim::load_scenario_text(R"(
+extends: scenarios/arena1.yaml
+experiment:
+  name: placement_test
+  randomise:
+    box_x_m: [0.3, 3.3]
+    box_y_m: [0.3, 3.0]
+    box_theta_deg: [-180, 180]
+    goal_x_m: [0.3, 3.3]
+    goal_y_m: [0.3, 3.0]
+    dock_robots_behind_box: true
+    min_clearance_m: 0.10
+)",
+                                 "placement_test");
+}
+
+TEST(Placement, SameSeedSamePlacementOtherSeedDiffers) {
+  const sim::Scenario sc = random_d();
+  const Placement a = draw_placement(sc, 42), b = draw_placement(sc, 42),
+                  c = draw_placement(sc, 43);
+  EXPECT_EQ(a.box.x, b.box.x);
+  EXPECT_EQ(a.box.theta, b.box.theta);
+  EXPECT_EQ(a.goal.y, b.goal.y);
+  ASSERT_EQ(a.robots.size(), 2u);
+  EXPECT_EQ(a.robots[1].x, b.robots[1].x);
+  EXPECT_NE(a.box.x, c.box.x);
+}
+
+TEST(Placement, HundredDrawsAreCollisionFreeAndInsideTheRanges) {
+  const sim::Scenario sc = random_d();
+  for (std::uint64_t seed = 0; seed < 100; ++seed) {
+    const Placement p = draw_placement(sc, seed);
+    EXPECT_EQ(placement_conflict(sc, p), "") << "seed " << seed;
+    EXPECT_GE(p.box.x, 0.3);
+    EXPECT_LE(p.box.x, 3.3);
+    EXPECT_GE(p.goal.y, 0.3);
+    EXPECT_LE(p.goal.y, 3.0);
+    // Robots docked: on the side away from the goal, facing the box, one towards each end.
+    const sim::Vec2 n = away_from_goal_normal(p.box, p.goal);
+    for (const sim::Pose2& r : p.robots) {
+      const double side = (r.x - p.box.x) * n.x + (r.y - p.box.y) * n.y;
+      EXPECT_NEAR(side, sc.box.width_m / 2 + sc.robot_model.body_radius_m + kDockGapM, 1e-9);
+      EXPECT_NEAR(std::cos(r.theta), -n.x, 1e-9);
+      EXPECT_NEAR(std::sin(r.theta), -n.y, 1e-9);
+    }
+    const double along0 = (p.robots[0].x - p.box.x) * std::cos(p.box.theta) +
+                          (p.robots[0].y - p.box.y) * std::sin(p.box.theta);
+    const double along1 = (p.robots[1].x - p.box.x) * std::cos(p.box.theta) +
+                          (p.robots[1].y - p.box.y) * std::sin(p.box.theta);
+    EXPECT_LT(along0 * along1, 0.0) << "one robot towards each end";
+  }
+}
+
+TEST(Placement, ConflictsAreNamed) {
+  const sim::Scenario sc = random_d();
+  Placement p = draw_placement(sc, 1);
+  p.goal = p.box;  // goal on top of the box
+  EXPECT_EQ(placement_conflict(sc, p), "box–goal");
+  p = draw_placement(sc, 1);
+  p.box.x = 0.05;  // box through the left wall
+  EXPECT_EQ(placement_conflict(sc, p), "box–wall");
+  // Undocked robots must keep the clearance from each other.
+  p = draw_placement(sc, 1);
+  p.docked = false;
+  p.robots = {sim::Pose2{0.5, 2.0, 0}, sim::Pose2{0.6, 2.0, 0}};
+  p.box = sim::Pose2{2.5, 0.8, 0.0};
+  p.goal = sim::Pose2{2.5, 2.8, 0.0};
+  EXPECT_EQ(placement_conflict(sc, p), "robot 1–robot 0");
+}
+
+TEST(Placement, ImpossibleRangesGiveAClearError) {
+  // The goal is drawn on top of the box every time.
+  const sim::Scenario sc = sim::load_scenario_text(R"(
+extends: scenarios/arena1.yaml
+experiment:
+  randomise:
+    box_x_m: [1.0, 1.0]
+    box_y_m: [1.0, 1.0]
+    goal_x_m: [1.0, 1.1]
+    goal_y_m: [1.0, 1.1]
+)",
+                                                   "impossible");
+  try {
+    draw_placement(sc, 7);
+    FAIL() << "expected PlacementError";
+  } catch (const PlacementError& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("no collision-free placement"), std::string::npos) << what;
+    EXPECT_NE(what.find("box–goal"), std::string::npos) << what;
+  }
+}
+
+TEST(Placement, FixedScenarioKeepsItsPoses) {
+  const sim::Scenario sc = sim::load_scenario("scenarios/exp_a.yaml");
+  const Placement p = draw_placement(sc, 5);
+  EXPECT_EQ(p.box.x, sc.box.pose.x);
+  EXPECT_EQ(p.goal.y, sc.goal.pose.y);
+  EXPECT_EQ(p.attempts, 1);
+  const sim::Scenario placed = apply_placement(sc, p);
+  EXPECT_EQ(placed.robots[0].pose.x, p.robots[0].x);
+}
+
+}  // namespace
+}  // namespace coop::trial
