@@ -3,6 +3,7 @@
 // goal_top_centre from coop::world's geometry), with the same intrinsics and distortion.
 #include <gtest/gtest.h>
 
+#include <cstdio>
 #include <string>
 #include <vector>
 
@@ -140,6 +141,7 @@ TEST_P(OverheadAccuracy, CentroidsWithinOnePixelOfProjectPoints) {
   SceneRenderer renderer(context(), c.scenario);
   const CameraModel& cam = renderer.overhead_model();
   int checked = 0;
+  double worst = 0.0;
   for (std::size_t i = 0; i < c.placements.size(); ++i) {
     SCOPED_TRACE("placement " + std::to_string(i));
     WorldSnapshot snap;
@@ -162,13 +164,18 @@ TEST_P(OverheadAccuracy, CentroidsWithinOnePixelOfProjectPoints) {
           !cube_top_visible(c.scenario.box, snap.box.pose, c.scenario.overhead.position, end))
         continue;
       const cv::Point2d expected = project(cam, markers[end]);
-      EXPECT_LT(nearest(red, expected), 1.0) << "marker expected at " << expected;
+      const double error = nearest(red, expected);
+      worst = std::max(worst, error);
+      EXPECT_LT(error, 1.0) << "marker expected at " << expected;
       ++checked;
     }
     const cv::Point2d goal = project(cam, goal_top_centre(c.scenario.goal, snap.goal));
+    worst = std::max(worst, nearest(green, goal));
     EXPECT_LT(nearest(green, goal), 1.0) << "goal expected at " << goal;
   }
   EXPECT_GE(checked, 3);
+  RecordProperty("worst_error_px", std::to_string(worst));
+  std::printf("%s: %d markers, worst centroid error %.3f px\n", c.name.c_str(), checked, worst);
 }
 
 INSTANTIATE_TEST_SUITE_P(BothArenas, OverheadAccuracy, ::testing::ValuesIn(cases()),

@@ -113,6 +113,12 @@ void BM_TwoEyesAndOverhead(benchmark::State& state) {
   }
 }
 BENCHMARK(BM_TwoEyesAndOverhead)->Unit(benchmark::kMillisecond);
+// A fixed amount of work, for comparing whole-process CPU (e.g. `perf stat`) across
+// LP_NUM_THREADS settings: the rasteriser threads' time is not in the CPU column above.
+BENCHMARK(BM_TwoEyesAndOverhead)
+    ->Name("BM_TwoEyesAndOverhead_x100")
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(100);
 
 // A second context in a warm process, a renderer for Arena 1 (lens map included) and the first
 // (cold) frame of each camera.

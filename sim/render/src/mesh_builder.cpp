@@ -52,7 +52,8 @@ void MeshBuilder::disc(double cx, double cy, double z, double radius, int segmen
   }
 }
 
-void MeshBuilder::cylinder(double radius, double height, int segments, Rgb8 side, Rgb8 top) {
+void MeshBuilder::cylinder(double radius, double height, int segments, Rgb8 side, Rgb8 top,
+                           double centre_radius, Rgb8 centre) {
   for (int i = 0; i < segments; ++i) {
     const double a0 = 2.0 * M_PI * i / segments, a1 = 2.0 * M_PI * (i + 1) / segments;
     const P3 n0{std::cos(a0), std::sin(a0), 0}, n1{std::cos(a1), std::sin(a1), 0};
@@ -64,8 +65,11 @@ void MeshBuilder::cylinder(double radius, double height, int segments, Rgb8 side
     vertex(b0, n0, side);
     vertex(t1, n1, side);
     vertex(t0, n0, side);
+    const P3 c0{centre_radius * n0.x, centre_radius * n0.y, height};
+    const P3 c1{centre_radius * n1.x, centre_radius * n1.y, height};
+    quad(c0, t0, t1, c1, {0, 0, 1}, top);
   }
-  disc(0.0, 0.0, height, radius, segments, top);
+  disc(0.0, 0.0, height, centre_radius, segments, centre);
 }
 
 }  // namespace coop::sim::render

@@ -26,8 +26,10 @@ class MeshBuilder {
                  Rgb8 colour);
   /// A horizontal disc at height z.
   void disc(double cx, double cy, double z, double radius, int segments, Rgb8 colour);
-  /// A vertical cylinder standing on z = 0 (side and top; smooth side normals).
-  void cylinder(double radius, double height, int segments, Rgb8 side, Rgb8 top);
+  /// A vertical cylinder standing on z = 0 (side and top; smooth side normals). The top is a
+  /// ring in `top` around a centre disc of `centre_radius` in `centre` (no coplanar overlap).
+  void cylinder(double radius, double height, int segments, Rgb8 side, Rgb8 top,
+                double centre_radius, Rgb8 centre);
 
   const std::vector<Vertex>& vertices() const { return v_; }
   bool empty() const { return v_.empty(); }

@@ -63,15 +63,27 @@ GLuint link_program() {
   return program;
 }
 
+// Mesa reads LP_NUM_THREADS once, when the process's first context is created.
 void set_rasterizer_threads(int threads) {
-  if (threads < 0) {
-    if (std::getenv("LP_NUM_THREADS") != nullptr) return;
-    threads = 0;
-  }
+  if (threads < 0) return;  // the environment's value, or Mesa's default (one per core)
   setenv("LP_NUM_THREADS", std::to_string(threads).c_str(), 1);
 }
 
 }  // namespace
+
+#if defined(__has_feature)
+#if __has_feature(address_sanitizer)
+#define COOP_RENDER_ASAN 1
+#endif
+#endif
+#if defined(__SANITIZE_ADDRESS__) || defined(COOP_RENDER_ASAN)
+// Mesa keeps a few hundred bytes per process for the framebuffer it attaches in
+// OSMesaMakeCurrent and never frees them, even after OSMesaDestroyContext. Not ours to fix:
+// without this every ASan test that renders would fail at exit.
+extern "C" const char* __lsan_default_suppressions() {
+  return "leak:libOSMesa.so\n";
+}
+#endif
 
 void RenderContext::Impl::make_current() {
   if (OSMesaGetCurrentContext() == ctx) return;

@@ -193,15 +193,10 @@ MeshBuilder build_goal(const GoalConfig& goal) {
   return m;
 }
 
-MeshBuilder build_robot(const RobotModel& model) {
+MeshBuilder build_robot(const RobotModel& model, Rgb8 led) {
   MeshBuilder m;
-  m.cylinder(model.body_radius_m, model.body_height_m, 48, kRobotBody, kRobotTop);
-  return m;
-}
-
-MeshBuilder build_led(const RobotModel& model, Rgb8 colour) {
-  MeshBuilder m;
-  m.disc(0.0, 0.0, model.body_height_m, 0.3 * model.body_radius_m, 24, colour);
+  m.cylinder(model.body_radius_m, model.body_height_m, 32, kRobotBody, kRobotTop,
+             0.3 * model.body_radius_m, led);
   return m;
 }
 

@@ -31,9 +31,7 @@ MeshBuilder build_box(const BoxConfig& box);
 MeshBuilder build_box_patches(const BoxConfig& box);
 /// The goal in its own frame.
 MeshBuilder build_goal(const GoalConfig& goal);
-/// A Khepera IV body (without its LED) in its own frame, heading along +x.
-MeshBuilder build_robot(const RobotModel& model);
-/// The robot's top LED disc in the robot frame.
-MeshBuilder build_led(const RobotModel& model, Rgb8 colour);
+/// A Khepera IV body with its top LED colour as a disc on top, in its own frame.
+MeshBuilder build_robot(const RobotModel& model, Rgb8 led);
 
 }  // namespace coop::sim::render

@@ -76,12 +76,12 @@ struct SceneRenderer::Impl {
   std::vector<std::uint32_t> eye_seq;
   std::vector<Checkerboard> boards;
   std::vector<FloorPatch> patches;
-  Mesh solids, decals, box, box_patches, goal, robot;
-  struct Led {
-    Rgb8 colour{0, 0, 0};
+  Mesh solids, decals, box, box_patches, goal;
+  struct RobotMesh {
+    Rgb8 led{0, 0, 0};
     Mesh mesh;
   };
-  std::vector<Led> leds;
+  std::vector<RobotMesh> robots;  // per snapshot index, rebuilt when its LED colour changes
   cv::Mat rgba, warped;
   Light light = make_light();
 
@@ -95,7 +95,6 @@ struct SceneRenderer::Impl {
     box = Mesh(build_box(sc.box).vertices());
     box_patches = Mesh(build_box_patches(sc.box).vertices());
     goal = Mesh(build_goal(sc.goal).vertices());
-    robot = Mesh(build_robot(sc.robot_model).vertices());
     rebuild_decals();
   }
 
@@ -127,16 +126,15 @@ struct SceneRenderer::Impl {
     glUniformMatrix3fv(gl.u_rot, 1, GL_FALSE, r);
   }
 
-  const Mesh& led_mesh(std::size_t i, Rgb8 colour) {
-    if (leds.size() <= i) leds.resize(i + 1);
-    Led& led = leds[i];
-    const bool same =
-        led.colour.r == colour.r && led.colour.g == colour.g && led.colour.b == colour.b;
-    if (led.mesh.empty() || !same) {
-      led.colour = colour;
-      led.mesh = Mesh(build_led(scenario.robot_model, colour).vertices());
+  const Mesh& robot_mesh(std::size_t i, Rgb8 led) {
+    if (robots.size() <= i) robots.resize(i + 1);
+    RobotMesh& r = robots[i];
+    const bool same = r.led.r == led.r && r.led.g == led.g && r.led.b == led.b;
+    if (r.mesh.empty() || !same) {
+      r.led = led;
+      r.mesh = Mesh(build_robot(scenario.robot_model, led).vertices());
     }
-    return led.mesh;
+    return r.mesh;
   }
 
   // Draws the whole scene with the current target bound. Decals (coplanar with what they lie on)
@@ -161,9 +159,9 @@ struct SceneRenderer::Impl {
       box.draw();
     }
     if (draw_robots) {
-      for (const RobotSnapshot& r : snap.robots) {
-        set_model(view_proj, pose_matrix(r.pose));
-        robot.draw();
+      for (std::size_t i = 0; i < snap.robots.size(); ++i) {
+        set_model(view_proj, pose_matrix(snap.robots[i].pose));
+        robot_mesh(i, snap.robots[i].top_led).draw();
       }
     }
     glEnable(GL_POLYGON_OFFSET_FILL);
@@ -173,12 +171,6 @@ struct SceneRenderer::Impl {
     if (draw_box) {
       set_model(view_proj, box_model);
       box_patches.draw();
-    }
-    if (draw_robots) {
-      for (std::size_t i = 0; i < snap.robots.size(); ++i) {
-        set_model(view_proj, pose_matrix(snap.robots[i].pose));
-        led_mesh(i, snap.robots[i].top_led).draw();
-      }
     }
     glDisable(GL_POLYGON_OFFSET_FILL);
     glBindVertexArray(0);

@@ -8,9 +8,10 @@ namespace coop::sim::render {
 
 struct RenderContextOptions {
   /// llvmpipe rasterizer threads (LP_NUM_THREADS). Process-wide and read by Mesa once, when the
-  /// first context of the process is created. -1: keep the environment's LP_NUM_THREADS if set,
-  /// else 0 (render on the calling thread: fastest for this project's flat-coloured frames, and
-  /// fair when trials run one per core; see docs/cameras.md for the figures).
+  /// first context of the process is created. -1: keep the environment's LP_NUM_THREADS, or
+  /// Mesa's default (one thread per core). The default suits the trial mix (an overhead frame
+  /// and two eyes per period): same total CPU as 0 threads, less wall time (docs/cameras.md).
+  /// 0 renders on the calling thread: best for processes that draw only robot eyes.
   int rasterizer_threads = -1;
 };
 
