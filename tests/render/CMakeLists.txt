@@ -4,4 +4,6 @@ endif()
 coop_add_test(render_tests
   SOURCES accuracy_test.cpp eye_test.cpp overhead_test.cpp products_test.cpp
   LIBS coop::render coop::world)
+# The shipped scenario files, through the scenario loader.
+coop_add_test(render_scenario_tests SOURCES scenario_files_test.cpp LIBS coop::render coop::scenario)
 coop_add_benchmark(bench_render SOURCES bench_render.cpp LIBS coop::render)
