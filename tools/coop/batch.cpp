@@ -165,18 +165,24 @@ int cmd_batch(const BatchOptions& o, const std::string& exe) {
   // Load every scenario first: a bad file or override stops the batch before it starts.
   std::vector<Job> jobs;
   std::vector<std::string> labels;
+  std::vector<sim::Scenario> loaded;
   for (const std::string& path : o.common.scenarios) {
-    const sim::Scenario sc = load(path, o.common.overrides);
-    const std::string label = trial::scenario_label(sc);
+    loaded.push_back(load(path, o.common.overrides));
+    const std::string label = trial::scenario_label(loaded.back());
     for (const std::string& l : labels)
       if (l == label) throw UsageError("batch: two scenarios are both named '" + label + "'");
     labels.push_back(label);
+  }
+  for (std::size_t i = 0; i < loaded.size(); ++i) {
+    const sim::Scenario& sc = loaded[i];
     // A fresh start for this scenario's trials in the folder.
-    fs::remove_all(fs::path(trial::trial_stem(o.common.out_dir, label, 0)).parent_path());
-    fs::create_directories(fs::path(trial::trial_stem(o.common.out_dir, label, 0)).parent_path());
+    const fs::path dir = fs::path(trial::trial_stem(o.common.out_dir, labels[i], 0)).parent_path();
+    fs::remove_all(dir);
+    fs::create_directories(dir);
     const int n = o.trials.value_or(sc.experiment.trials);
     for (int k = 0; k < n; ++k)
-      jobs.push_back(Job{path, label, sc, k, o.common.seed.value_or(sc.experiment.seed)});
+      jobs.push_back(
+          Job{o.common.scenarios[i], labels[i], sc, k, o.common.seed.value_or(sc.experiment.seed)});
   }
   fs::create_directories(fs::path(o.common.out_dir) / "plots");
 

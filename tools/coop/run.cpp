@@ -1,6 +1,7 @@
 // `coop run`: one trial, its files, and a short report.
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 
@@ -40,6 +41,10 @@ void save_error_record(const sim::Scenario& sc, const RunOptions& o, const std::
 
 int cmd_run(const RunOptions& o) {
   const sim::Scenario sc = load(o.common.scenarios.front(), o.common.overrides);
+  // Fault injection for the batch's crash handling (tests/integration): a worker dies hard.
+  if (const char* k = std::getenv("COOP_WORKER_ABORT_TRIAL");
+      o.worker && k && std::atoi(k) == o.trial)
+    std::abort();
   const std::string label = trial::scenario_label(sc);
   trial::TrialOptions topt;
   topt.trial = o.trial;

@@ -1,0 +1,11 @@
+if(COOP_ROBOT_ONLY)
+  return()
+endif()
+coop_add_test(test_integration SOURCES test_closed_loop.cpp test_cli.cpp
+              LIBS coop::trial coop::results coop::scenario)
+target_compile_definitions(test_integration PRIVATE COOP_EXE="$<TARGET_FILE:coop>")
+add_dependencies(test_integration coop)
+if(COOP_SANITIZE)
+  target_compile_definitions(test_integration PRIVATE COOP_TEST_UNDER_SANITIZERS=1)
+endif()
+coop_add_benchmark(bench_trial SOURCES bench_trial.cpp LIBS coop::trial coop::scenario)

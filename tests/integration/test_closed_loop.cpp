@@ -1,0 +1,72 @@
+// Whole trials in the closed loop: behaviours, physics, rendered eyes, the Observer's rendered
+// frames through the real pipeline. These are the slowest tests of the area (real trials).
+#include <gtest/gtest.h>
+
+#include "coop/sim/scenario_loader.hpp"
+#include "coop/trial/trial.hpp"
+
+namespace coop::trial {
+namespace {
+
+#ifdef COOP_TEST_UNDER_SANITIZERS
+// A whole trial renders thousands of 1920×1080 frames: minutes under ASan. Only skipped there.
+#define SKIP_UNDER_SANITIZERS() \
+  GTEST_SKIP() << "a whole closed-loop trial is too slow under sanitizers"
+#else
+#define SKIP_UNDER_SANITIZERS() (void)0
+#endif
+
+TEST(ClosedLoop, ExpATrialReachesTheGoalWithinItsTimeLimit) {
+  SKIP_UNDER_SANITIZERS();
+  // The scenario as shipped: docked start, stop when the box touches the goal.
+  const sim::Scenario sc = sim::load_scenario("scenarios/exp_a.yaml");
+  TrialOptions opt;
+  opt.trial = 0;
+  const TrialOutput out = run_trial(sc, opt);
+  EXPECT_EQ(out.record.outcome, Outcome::kSuccess) << out.record.stop_reason;
+  EXPECT_EQ(out.record.stop_reason, "box touches goal");
+  EXPECT_LT(out.record.sim_time_s, sc.experiment.time_limit_s);
+  // The box went most of the way: the Observer and the truth agree it ended near the goal.
+  EXPECT_LT(out.record.truth.final_distance_mm, 600.0);
+  EXPECT_GT(out.record.truth.path_efficiency, 0.5);
+  EXPECT_GT(out.record.observer_valid_fraction, 0.8);
+  EXPECT_GT(out.record.time_share[static_cast<std::size_t>(BehaviorState::kCooperativePush)], 0.0);
+}
+
+// A short trial (20 simulated seconds) of a randomised experiment.
+TrialOutput short_trial(std::uint64_t base_seed) {
+  const sim::Scenario sc =
+      sim::load_scenario("scenarios/exp_d.yaml", {{"experiment.time_limit_s", "20"}});
+  TrialOptions opt;
+  opt.trial = 2;
+  opt.base_seed = base_seed;
+  return run_trial(sc, opt);
+}
+
+TEST(ClosedLoop, SameSeedSameTrajectoryOtherSeedDiffers) {
+  const TrialOutput a = short_trial(77), b = short_trial(77), c = short_trial(78);
+  ASSERT_GT(a.trace.samples.size(), 10u);
+  EXPECT_EQ(a.trajectory_hash, b.trajectory_hash);
+  EXPECT_EQ(a.record.seed, 79u);  // base + trial index
+  EXPECT_EQ(a.trace.samples.back().box.x, b.trace.samples.back().box.x);
+  EXPECT_EQ(a.transitions.size(), b.transitions.size());
+  EXPECT_NE(a.trajectory_hash, c.trajectory_hash);
+  EXPECT_NE(a.record.start_box.x, c.record.start_box.x);
+}
+
+TEST(ClosedLoop, DockedRobotsStartBehindTheBoxAndPush) {
+  const sim::Scenario sc =
+      sim::load_scenario("scenarios/exp_a.yaml", {{"experiment.time_limit_s", "30"}});
+  const TrialOutput out = run_trial(sc, TrialOptions{});
+  ASSERT_FALSE(out.trace.samples.empty());
+  const TraceSample& first = out.trace.samples.front();
+  const TraceSample& last = out.trace.samples.back();
+  // The goal is at +y: the robots start below the box, and the box moves towards the goal.
+  for (const sim::Pose2& r : first.robots) EXPECT_LT(r.y, first.box.y);
+  EXPECT_GT(last.box.y, first.box.y + 0.05);
+  EXPECT_EQ(out.record.outcome, Outcome::kTimeout);
+  EXPECT_EQ(out.record.stop_reason, "time limit");
+}
+
+}  // namespace
+}  // namespace coop::trial
