@@ -22,9 +22,10 @@ using sim::render::OverheadOptions;
 using sim::render::RenderContext;
 using sim::render::SceneRenderer;
 
+// One context per process, never destroyed: OSMesa keeps internal allocations until exit.
 RenderContext& context() {
-  static RenderContext ctx;
-  return ctx;
+  static RenderContext* ctx = new RenderContext;
+  return *ctx;
 }
 
 sim::WorldSnapshot empty_floor(const sim::Scenario& sc) {
