@@ -155,35 +155,34 @@ FloorFit calibrate_and_check(const sim::Scenario& sc, const Checkerboard& floor_
   return fit;
 }
 
-TEST(RenderedCalibration, Arena1FloorWithin10mm) {
-  const sim::Scenario sc = sim::load_scenario("scenarios/arena1.yaml");
-  Checkerboard floor_board;
-  floor_board.pose = sim::Pose2{1.6, 1.5, 0.0};
+// One test for both arenas: they share the lab webcam, whose intrinsics take most of the time.
+TEST(RenderedCalibration, Arena1Within10mmAndArena2FarEndWithin30mm) {
+  const sim::Scenario sc1 = sim::load_scenario("scenarios/arena1.yaml");
+  Checkerboard board1;
+  board1.pose = sim::Pose2{1.6, 1.5, 0.0};
   std::vector<cv::Point2d> grid;
-  for (double x = 0.05; x < sc.arena.width_m; x += 0.3)
-    for (double y = 0.05; y < sc.arena.length_m; y += 0.3) grid.emplace_back(x, y);
-  const FloorFit fit = calibrate_and_check(sc, floor_board, grid);
-  std::cout << "rendered Arena 1: " << fit.views << " views, intrinsics RMS "
-            << fit.intrinsics_rms_px << " px; floor error worst " << fit.worst_m * 1000
-            << " mm, RMS " << fit.rms_m * 1000 << " mm over " << fit.points << " points\n";
-  EXPECT_GE(fit.views, 6);
-  EXPECT_GT(fit.points, grid.size() / 2);
-  EXPECT_LT(fit.worst_m, 0.010);
-}
+  for (double x = 0.05; x < sc1.arena.width_m; x += 0.3)
+    for (double y = 0.05; y < sc1.arena.length_m; y += 0.3) grid.emplace_back(x, y);
+  const FloorFit fit1 = calibrate_and_check(sc1, board1, grid);
+  std::cout << "rendered Arena 1: " << fit1.views << " views, intrinsics RMS "
+            << fit1.intrinsics_rms_px << " px; floor error worst " << fit1.worst_m * 1000
+            << " mm, RMS " << fit1.rms_m * 1000 << " mm over " << fit1.points << " points\n";
+  EXPECT_GE(fit1.views, 6);
+  EXPECT_GT(fit1.points, grid.size() / 2);
+  EXPECT_LT(fit1.worst_m, 0.010);
 
-TEST(RenderedCalibration, Arena2FarEndWithin30mm) {
-  const sim::Scenario sc = sim::load_scenario("scenarios/arena2.yaml");
-  Checkerboard floor_board;
-  floor_board.pose = sim::Pose2{2.5, 1.2, 0.0};
+  const sim::Scenario sc2 = sim::load_scenario("scenarios/arena2.yaml");
+  ASSERT_EQ(sc2.overhead.intrinsics.hfov_rad, sc1.overhead.intrinsics.hfov_rad);  // same webcam
+  Checkerboard board2;
+  board2.pose = sim::Pose2{2.5, 1.2, 0.0};
   std::vector<cv::Point2d> far_end;
-  for (double x = 5.5; x < sc.arena.width_m; x += 0.25)
-    for (double y = 0.1; y < sc.arena.length_m; y += 0.3) far_end.emplace_back(x, y);
-  const FloorFit fit = calibrate_and_check(sc, floor_board, far_end);
-  std::cout << "rendered Arena 2 far end: " << fit.views << " views, intrinsics RMS "
-            << fit.intrinsics_rms_px << " px; floor error worst " << fit.worst_m * 1000
-            << " mm, RMS " << fit.rms_m * 1000 << " mm over " << fit.points << " points\n";
-  EXPECT_GT(fit.points, far_end.size() / 2);
-  EXPECT_LT(fit.worst_m, 0.030);
+  for (double x = 5.5; x < sc2.arena.width_m; x += 0.25)
+    for (double y = 0.1; y < sc2.arena.length_m; y += 0.3) far_end.emplace_back(x, y);
+  const FloorFit fit2 = calibrate_and_check(sc2, board2, far_end);
+  std::cout << "rendered Arena 2 far end: floor error worst " << fit2.worst_m * 1000 << " mm, RMS "
+            << fit2.rms_m * 1000 << " mm over " << fit2.points << " points\n";
+  EXPECT_GT(fit2.points, far_end.size() / 2);
+  EXPECT_LT(fit2.worst_m, 0.030);
 }
 
 // Worst distance, pixels, between the detected markers and goal and the projections of their
