@@ -4,7 +4,7 @@ add_library(coop_results STATIC src/record.cpp src/stats.cpp src/summary.cpp src
 add_library(coop::results ALIAS coop_results)
 target_include_directories(coop_results PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(coop_results PUBLIC coop::sim_headers coop::behaviors ${OpenCV_LIBS}
-                      PRIVATE yaml-cpp coop::options)
+                      PRIVATE coop::observer yaml-cpp coop::options)
 
 # The closed loop of one trial: placement, stepping, ticking, rendering, Observer, stop conditions.
 add_library(coop_trial STATIC src/placement.cpp src/stop.cpp src/trial.cpp src/trial_metrics.cpp)

@@ -4,6 +4,7 @@
 
 #include <fstream>
 #include <string>
+#include <vector>
 
 #include "coop/sim/scenario_loader.hpp"
 #include "coop/trial/trial.hpp"
@@ -25,13 +26,16 @@ double peak_rss_mib() {
   return 0.0;
 }
 
+// Argument: the Observer's frame rate in Hz (0 = the scenario's own); everything else as shipped.
 void BM_ExpATrial(benchmark::State& state) {
-  const coop::sim::Scenario sc = coop::sim::load_scenario("scenarios/exp_a.yaml");
+  std::vector<coop::sim::Override> overrides;
+  if (state.range(0) > 0) overrides.push_back({"observer.rate_hz", std::to_string(state.range(0))});
+  const coop::sim::Scenario sc = coop::sim::load_scenario("scenarios/exp_a.yaml", overrides);
   double sim_s = 0, cpu_parts = 0;
   coop::trial::TrialOutput out;
   for (auto _ : state) {
     coop::trial::TrialOptions opt;
-    opt.trial = static_cast<int>(state.iterations());
+    opt.trial = 3;  // a typical trial (about 2 simulated minutes)
     out = coop::trial::run_trial(sc, opt);
     sim_s += out.record.sim_time_s;
     const auto& t = out.times;
@@ -51,8 +55,17 @@ void BM_ExpATrial(benchmark::State& state) {
   state.counters["ms_eye_per_frame"] = 1000.0 * t.eye_render_s / std::max(1, out.eye_frames);
   state.counters["share_observer"] = (t.overhead_render_s + t.detect_s) / std::max(1e-9, cpu_parts);
   state.counters["success"] = out.record.outcome == coop::trial::Outcome::kSuccess ? 1 : 0;
+  state.counters["obs_hz"] = sc.observer.rate_hz;
+  state.counters["obs_width"] = sc.overhead.intrinsics.width_px;
 }
 // One trial is a few seconds to a minute: a fixed count, real time (the loop is single-threaded).
-BENCHMARK(BM_ExpATrial)->Iterations(2)->Unit(benchmark::kSecond)->UseRealTime();
+BENCHMARK(BM_ExpATrial)
+    ->Arg(0)
+    ->Arg(1)
+    ->Arg(2)
+    ->Arg(10)
+    ->Iterations(1)
+    ->Unit(benchmark::kSecond)
+    ->UseRealTime();
 
 }  // namespace

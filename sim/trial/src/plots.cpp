@@ -10,6 +10,8 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include "coop/observer/metrics.hpp"
+
 namespace coop::trial {
 namespace {
 
@@ -212,11 +214,7 @@ cv::Mat plot_histogram(const std::vector<double>& values, int bins, const std::s
   double lo = v.empty() ? 0.0 : *std::min_element(v.begin(), v.end());
   double hi = v.empty() ? 1.0 : *std::max_element(v.begin(), v.end());
   if (hi - lo < 1e-9) lo -= 0.5, hi += 0.5;
-  std::vector<int> counts(static_cast<std::size_t>(bins), 0);
-  for (double x : v) {
-    int b = static_cast<int>((x - lo) / (hi - lo) * bins);
-    counts[static_cast<std::size_t>(std::clamp(b, 0, bins - 1))]++;
-  }
+  const std::vector<int> counts = observer::histogram(v, bins, lo, hi);
   const int max_count = std::max(1, *std::max_element(counts.begin(), counts.end()));
   const int left = 95, top = 50, w = 640, h = 380;
   cv::Mat img(top + h + 70, left + w + 30, CV_8UC3, kWhite);

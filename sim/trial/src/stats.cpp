@@ -1,23 +1,16 @@
 #include "coop/trial/stats.hpp"
 
-#include <cmath>
+#include "coop/observer/metrics.hpp"
 
 namespace coop::trial {
 
 Stat stat_of(const std::vector<double>& values) {
-  std::vector<double> finite;
-  for (double v : values)
-    if (std::isfinite(v)) finite.push_back(v);
+  const observer::MeanSd m = observer::mean_sd(values);
   Stat s;
-  s.n = static_cast<int>(finite.size());
+  s.n = static_cast<int>(m.n);
   if (s.n == 0) return s;
-  double sum = 0.0;
-  for (double v : finite) sum += v;
-  s.mean = sum / s.n;
-  if (s.n < 2) return s;
-  double ss = 0.0;
-  for (double v : finite) ss += (v - s.mean) * (v - s.mean);
-  s.sd = std::sqrt(ss / (s.n - 1));
+  s.mean = m.mean;
+  if (s.n >= 2) s.sd = m.sd;  // one trial has no spread: shown as "–", not 0
   return s;
 }
 

@@ -246,7 +246,7 @@ TrialOutput run_trial(const sim::Scenario& scenario, const TrialOptions& opt) {
   rec.observer_frames = static_cast<int>(seq);
   rec.observer_valid_fraction = seq ? static_cast<double>(valid_frames) / seq : 0.0;
   const TrialMetrics metrics =
-      compute_trial_metrics(sc, renderer.overhead_model(), out.trace, end.time_s);
+      compute_trial_metrics(sc, renderer.overhead_model(), out.trace, end.time_s, stop.stop);
   rec.observer = metrics.observer;
   rec.truth = metrics.truth;
 

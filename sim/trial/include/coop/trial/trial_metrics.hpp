@@ -13,12 +13,13 @@ struct TrialMetrics {
   MetricSet truth;
 };
 
-/// Samples the trace every experiment.metrics_sample_s (plus its last sample) and computes
-/// completion time, PE, AD, CAD and final distance. The Observer's final distance maps pixels to
-/// the floor through `camera` (the simulated camera's exact model stands in for the
-/// checkerboard calibration), the markers at the box's height and the goal at its top.
+/// The trace through coop::observer's metrics (sampled every experiment.metrics_sample_s):
+/// completion time, PE, AD, CAD and final distance, from the Observer's pixels and from ground
+/// truth. The Observer's final distance maps pixels to the floor through `camera` (the simulated
+/// camera's exact model stands in for the checkerboard calibration), markers at the box's height
+/// and the goal at its top. `reached_stop`: the last sample is where the stop condition held.
 TrialMetrics compute_trial_metrics(const sim::Scenario& scenario,
                                    const sim::render::CameraModel& camera, const TrialTrace& trace,
-                                   double completion_time_s);
+                                   double completion_time_s, bool reached_stop);
 
 }  // namespace coop::trial
