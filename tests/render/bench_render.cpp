@@ -120,6 +120,16 @@ BENCHMARK(BM_TwoEyesAndOverhead)
     ->Unit(benchmark::kMillisecond)
     ->Iterations(100);
 
+// The lens map of the 1080p overhead camera (lab lens), built once per renderer.
+void BM_LensMap1080p(benchmark::State& state) {
+  const Scenario sc = arena1();
+  for (auto _ : state) {
+    SceneRenderer r(shared_context(), sc);
+    benchmark::DoNotOptimize(r.overhead_pinhole_view().size.width);
+  }
+}
+BENCHMARK(BM_LensMap1080p)->Unit(benchmark::kMillisecond)->Iterations(5);
+
 // A second context in a warm process, a renderer for Arena 1 (lens map included) and the first
 // (cold) frame of each camera.
 void BM_ContextAndRendererCreation(benchmark::State& state) {
