@@ -1,3 +1,7 @@
+if(COOP_ROBOT_ONLY)
+  return()
+endif()
+
 # The Observer: pipeline, board, calibration, floor mapper, metrics, the coop-observe and
 # coop-calibrate tools.
 find_package(Threads REQUIRED)
