@@ -2,7 +2,8 @@
 # plus the time-lapse and video products.
 find_package(PkgConfig REQUIRED)
 # Only libOSMesa: it exports the whole GL API. libGL (glvnd) or GLU before it would route every
-# call to stubs that draw nothing.
+# call to stubs that draw nothing. (OpenCV's core pulls libGLX/libGLdispatch, which export no
+# gl* drawing entry points: harmless.)
 pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
 find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs videoio calib3d)
 
