@@ -18,5 +18,5 @@ add_library(coop_render STATIC
   src/video.cpp)
 add_library(coop::render ALIAS coop_render)
 target_include_directories(coop_render PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
-target_link_libraries(coop_render PUBLIC coop::sim_headers coop::world ${OpenCV_LIBS}
+target_link_libraries(coop_render PUBLIC coop::sim_headers coop::world coop::scenario ${OpenCV_LIBS}
                                   PRIVATE PkgConfig::OSMESA coop::options)

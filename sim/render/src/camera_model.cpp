@@ -1,9 +1,13 @@
 #include "coop/sim/render/camera_model.hpp"
 
+#include <array>
+
 #include <cmath>
 #include <vector>
 
 #include <opencv2/calib3d.hpp>
+
+#include "coop/scenario/camera_model.hpp"
 
 namespace coop::sim::render {
 namespace {
@@ -42,13 +46,8 @@ bool CameraModel::has_distortion() const {
 }
 
 cv::Matx33d look_at_rotation(const Vec3& position, const Vec3& look_at) {
-  cv::Vec3d forward = cv::normalize(vec(look_at) - vec(position));
-  cv::Vec3d up(0.0, 0.0, 1.0);
-  if (std::abs(forward.dot(up)) > 0.999999) up = cv::Vec3d(0.0, 1.0, 0.0);
-  const cv::Vec3d right = cv::normalize(forward.cross(up));
-  const cv::Vec3d down = forward.cross(right);
-  return cv::Matx33d(right[0], right[1], right[2], down[0], down[1], down[2], forward[0],
-                     forward[1], forward[2]);
+  const std::array<double, 9> r = camera_rotation(position, look_at);
+  return cv::Matx33d(r[0], r[1], r[2], r[3], r[4], r[5], r[6], r[7], r[8]);
 }
 
 CameraModel overhead_camera_model(const OverheadCameraConfig& config) {
@@ -56,12 +55,8 @@ CameraModel overhead_camera_model(const OverheadCameraConfig& config) {
   CameraModel cam;
   cam.width_px = in.width_px;
   cam.height_px = in.height_px;
-  const double fx = in.fx_px > 0.0 ? in.fx_px : 0.5 * in.width_px / std::tan(0.5 * in.hfov_rad);
-  const double fy = in.fy_px > 0.0 ? in.fy_px : fx;
-  const bool centred = in.cx_px == 0.0 && in.cy_px == 0.0;
-  const double cx = centred ? 0.5 * (in.width_px - 1) : in.cx_px;
-  const double cy = centred ? 0.5 * (in.height_px - 1) : in.cy_px;
-  cam.K = cv::Matx33d(fx, 0.0, cx, 0.0, fy, cy, 0.0, 0.0, 1.0);
+  const PinholeIntrinsics k = resolve_intrinsics(in);
+  cam.K = cv::Matx33d(k.fx_px, 0.0, k.cx_px, 0.0, k.fy_px, k.cy_px, 0.0, 0.0, 1.0);
   const Distortion& d = in.distortion;
   cam.dist = (cv::Mat_<double>(1, 5) << d.k1, d.k2, d.p1, d.p2, d.k3);
   set_pose(cam, look_at_rotation(config.position, config.look_at), config.position);

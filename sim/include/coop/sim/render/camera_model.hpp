@@ -31,12 +31,12 @@ struct CameraModel {
   bool has_distortion() const;
 };
 
-/// The world → camera rotation of a camera at `position` looking at `look_at`, with the image's
-/// up direction the projection of world +z (world +y if the camera looks straight down).
+/// The world → camera rotation of a camera at `position` looking at `look_at` (the loader's
+/// camera_rotation as a cv::Matx33d).
 cv::Matx33d look_at_rotation(const Vec3& position, const Vec3& look_at);
 
-/// The Observer's webcam. fx from hfov when fx_px is 0 (fy = fx when fy_px is 0); cx, cy at the
-/// image centre ((w − 1) / 2, (h − 1) / 2) when both are 0.
+/// The Observer's webcam, with the scenario loader's intrinsics and pose (coop/scenario/
+/// camera_model.hpp), so the frames obey the same camera the loader checks.
 CameraModel overhead_camera_model(const OverheadCameraConfig& config);
 
 /// Where a robot's eye sits: at the front of the body (body radius along the heading),
