@@ -4,6 +4,7 @@
 extends: arena1.yaml
 
 box:
+  mass_kg: 0.6            # calibrated (was 0.35): one robot alone barely moves it
   pose: {x_m: 1.829, y_m: 1.40, theta_deg: 0}
 
 goal:
@@ -15,10 +16,12 @@ robots:
     top_led: [40, 40, 255]
 
 observer:
+  rate_hz: 2               # 1920×1080 frames are the loop's main cost; see docs/calibration.md
   robot_colours:
     0: {h_min: 105, h_max: 135, s_min: 120, s_max: 255, v_min: 70, v_max: 255}
 
 behavior:
+  push_speed_mps: 0.03     # calibrated (was 0.06)
   d1d2_threshold_px: 40
 
 experiment:
@@ -33,3 +36,13 @@ experiment:
     robot_theta_deg: [-180, 180]
     dock_robots_behind_box: false
     min_clearance_m: 0.05
+
+floor:
+  box_mu: 0.45            # calibrated (was 0.35)
+
+robot_model:
+  wheel_speed_noise_frac: 0.12  # calibrated (was 0.02): real robots drift apart when pushing
+
+overhead:
+  position: {x_m: 1.829, y_m: -1.0, z_m: 2.90}   # at the bottom edge, centred (see docs/calibration.md)
+  look_at: {x_m: 1.829, y_m: 1.4, z_m: 0.0}

@@ -264,9 +264,11 @@ std::vector<std::string> write_plots(const std::vector<PlotTrial>& trials,
                                " trials, ground truth)"));
     std::vector<double> final_mm;
     for (const PlotTrial& t : g) final_mm.push_back(t.record.observer.final_distance_mm);
-    save(stem + "_final_distance_hist.png",
-         plot_histogram(final_mm, 8, name + ": final distance from goal (Observer)",
-                        "final distance (mm)"));
+    // Exp E has no box metrics (the box does not move): no histogram.
+    if (std::any_of(final_mm.begin(), final_mm.end(), [](double v) { return std::isfinite(v); }))
+      save(stem + "_final_distance_hist.png",
+           plot_histogram(final_mm, 8, name + ": final distance from goal (Observer)",
+                          "final distance (mm)"));
     // Robot paths matter where the robots move on their own (Exp E); docked starts give
     // the same picture as the box paths.
     bool searching = false;

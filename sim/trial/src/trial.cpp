@@ -249,6 +249,11 @@ TrialOutput run_trial(const sim::Scenario& scenario, const TrialOptions& opt) {
       compute_trial_metrics(sc, renderer.overhead_model(), out.trace, end.time_s, stop.stop);
   rec.observer = metrics.observer;
   rec.truth = metrics.truth;
+  if (sc.experiment.stop.kind == sim::StopKind::kRobotDocked) {
+    // Exp E is about finding the box, which does not move: only the completion time counts.
+    rec.observer = rec.truth = MetricSet{};
+    rec.observer.completion_time_s = rec.truth.completion_time_s = metrics.truth.completion_time_s;
+  }
 
   // Behaviour statistics, all robots pooled.
   double total = 0.0;
