@@ -2,9 +2,10 @@
 # The README's main command: builds Release and runs experiments A–E headless, leaving the
 # tables (summary.md, summary.csv), the per-trial records and the plots in results/.
 #
-#   tools/run-experiments.sh            # the default batch (trial counts below)
+#   tools/run-experiments.sh            # the thesis's trial counts (A 20, B 20, C 10, D 15, E 15):
+#                                       # about 7 min on 2 cores (measured), plus the build
 #   tools/run-experiments.sh --quick    # 3 trials per experiment, a smoke run
-#   tools/run-experiments.sh --full     # the thesis's counts (A 20, B 20, C 10, D 15, E 15)
+#   tools/run-experiments.sh --full     # the same as the default
 #   COOP_TRIALS=5 tools/run-experiments.sh   # any count per experiment
 #   tools/run-experiments.sh -- --set observer.rate_hz=5   # extra options for `coop batch`
 #
@@ -28,7 +29,7 @@ done
 case "$mode" in
   quick) trials="--trials 3" ;;
   full) trials="" ;;                      # each scenario's experiment.trials
-  default) trials="--trials ${COOP_TRIALS:-10}" ;;
+  default) trials="" ;;
 esac
 [ -n "${COOP_TRIALS:-}" ] && trials="--trials $COOP_TRIALS"
 
