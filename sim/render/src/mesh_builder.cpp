@@ -16,6 +16,16 @@ void MeshBuilder::quad(P3 a, P3 b, P3 c, P3 d, P3 normal, Rgb8 colour) {
 }
 
 void MeshBuilder::quad4(P3 a, P3 b, P3 c, P3 d, P3 normal, const Rgb8 colours[4]) {
+  // Wind every face counter-clockwise seen from the side its normal points to, so back faces
+  // can be culled.
+  const P3 u{b.x - a.x, b.y - a.y, b.z - a.z}, v{c.x - a.x, c.y - a.y, c.z - a.z};
+  const double facing = (u.y * v.z - u.z * v.y) * normal.x + (u.z * v.x - u.x * v.z) * normal.y +
+                        (u.x * v.y - u.y * v.x) * normal.z;
+  if (facing < 0.0) {
+    const Rgb8 reversed[4] = {colours[0], colours[3], colours[2], colours[1]};
+    quad4(a, d, c, b, normal, reversed);
+    return;
+  }
   vertex(a, normal, colours[0]);
   vertex(b, normal, colours[1]);
   vertex(c, normal, colours[2]);

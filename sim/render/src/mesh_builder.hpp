@@ -15,7 +15,8 @@ struct P3 {
 
 class MeshBuilder {
  public:
-  /// A planar quad a-b-c-d (either winding) with one normal and colour.
+  /// A planar quad a-b-c-d (either winding in; stored counter-clockwise seen from the side the
+  /// normal points to, for back-face culling) with one normal and colour.
   void quad(P3 a, P3 b, P3 c, P3 d, P3 normal, Rgb8 colour);
   /// A quad with a colour per corner (the floor's mottling).
   void quad4(P3 a, P3 b, P3 c, P3 d, P3 normal, const Rgb8 colours[4]);

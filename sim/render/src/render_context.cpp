@@ -111,7 +111,13 @@ RenderContext::RenderContext(const RenderContextOptions& options) : impl_(new Im
   glUseProgram(m.program);
   glEnable(GL_DEPTH_TEST);
   glDepthFunc(GL_LEQUAL);
-  glDisable(GL_CULL_FACE);
+  // Every solid is closed (or seen from one side only) and wound counter-clockwise from outside;
+  // culling back faces skips the hidden outer faces of the room and arena walls (most of the
+  // overhead frame's fragments before). The projection keeps
+  // OpenCV's y down, which mirrors window space, so front faces appear clockwise.
+  glEnable(GL_CULL_FACE);
+  glCullFace(GL_BACK);
+  glFrontFace(GL_CW);
   glDisable(GL_DITHER);
   glPixelStorei(GL_PACK_ALIGNMENT, 1);
 }
