@@ -92,8 +92,10 @@ TEST(Cli, BatchRecordsACrashedWorkerAndSummarizeRoundTrips) {
   EXPECT_EQ(recs[2].outcome, coop::trial::Outcome::kTimeout);
   EXPECT_EQ(recs[2].seed, recs[0].seed + 2);
   for (const char* f : {"summary.md", "summary.csv", "records.csv", "plots/exp_a_box_paths.png",
-                        "plots/exp_a_final_distance_hist.png", "plots/exp_a_trial_0_timelapse.png"})
+                        "plots/exp_a_trial_0_timelapse.png"})
     EXPECT_TRUE(fs::exists(dir / f)) << f;
+  // The histogram is of successful trials: none here (4 s trials all time out).
+  EXPECT_FALSE(fs::exists(dir / "plots/exp_a_final_distance_hist.png"));
 
   std::stringstream before;
   before << std::ifstream(dir / "summary.md").rdbuf();

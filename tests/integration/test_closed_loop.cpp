@@ -33,10 +33,10 @@ TEST(ClosedLoop, ExpATrialReachesTheGoalWithinItsTimeLimit) {
   EXPECT_GT(out.record.time_share[static_cast<std::size_t>(BehaviorState::kCooperativePush)], 0.0);
 }
 
-// A short trial (20 simulated seconds) of a randomised experiment.
+// A short trial (8 simulated seconds) of a randomised experiment.
 TrialOutput short_trial(std::uint64_t base_seed) {
   const sim::Scenario sc =
-      sim::load_scenario("scenarios/exp_d.yaml", {{"experiment.time_limit_s", "20"}});
+      sim::load_scenario("scenarios/exp_d.yaml", {{"experiment.time_limit_s", "8"}});
   TrialOptions opt;
   opt.trial = 2;
   opt.base_seed = base_seed;
@@ -56,7 +56,7 @@ TEST(ClosedLoop, SameSeedSameTrajectoryOtherSeedDiffers) {
 
 TEST(ClosedLoop, DockedRobotsStartBehindTheBoxAndPush) {
   const sim::Scenario sc =
-      sim::load_scenario("scenarios/exp_a.yaml", {{"experiment.time_limit_s", "30"}});
+      sim::load_scenario("scenarios/exp_a.yaml", {{"experiment.time_limit_s", "20"}});
   const TrialOutput out = run_trial(sc, TrialOptions{});
   ASSERT_FALSE(out.trace.samples.empty());
   const TraceSample& first = out.trace.samples.front();

@@ -263,11 +263,15 @@ std::vector<std::string> write_plots(const std::vector<PlotTrial>& trials,
          plot_box_paths(g, name + ": box centroid paths (" + std::to_string(g.size()) +
                                " trials, ground truth)"));
     std::vector<double> final_mm;
-    for (const PlotTrial& t : g) final_mm.push_back(t.record.observer.final_distance_mm);
+    // Successful trials, as the summary table (a timed-out box far away would squash the bins).
+    for (const PlotTrial& t : g)
+      if (t.record.outcome == Outcome::kSuccess)
+        final_mm.push_back(t.record.observer.final_distance_mm);
     // Exp E has no box metrics (the box does not move): no histogram.
     if (std::any_of(final_mm.begin(), final_mm.end(), [](double v) { return std::isfinite(v); }))
       save(stem + "_final_distance_hist.png",
-           plot_histogram(final_mm, 8, name + ": final distance from goal (Observer)",
+           plot_histogram(final_mm, 8,
+                          name + ": final distance from goal (Observer, successful trials)",
                           "final distance (mm)"));
     // Robot paths matter where the robots move on their own (Exp E); docked starts give
     // the same picture as the box paths.
