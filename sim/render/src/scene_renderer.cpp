@@ -149,8 +149,6 @@ struct SceneRenderer::Impl {
     glClearColor(0.47f, 0.47f, 0.49f, 1.0f);
     glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
     const cv::Matx44d identity = cv::Matx44d::eye();
-    set_model(view_proj, identity);
-    solids.draw();
     set_model(view_proj, pose_matrix(snap.goal));
     goal.draw();
     const cv::Matx44d box_model = pose_matrix(snap.box.pose);
@@ -164,6 +162,10 @@ struct SceneRenderer::Impl {
         robot_mesh(i, snap.robots[i].top_led).draw();
       }
     }
+    // The floor and walls last: what stands on the floor hides part of them, and fragments that
+    // fail the depth test are cheaper than ones drawn over.
+    set_model(view_proj, identity);
+    solids.draw();
     glEnable(GL_POLYGON_OFFSET_FILL);
     glPolygonOffset(-1.0f, -2.0f);
     set_model(view_proj, identity);
