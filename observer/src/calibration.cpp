@@ -107,7 +107,9 @@ CameraCalibration calibrate_intrinsics(const std::vector<std::vector<cv::Point2f
   std::vector<cv::Mat> rvecs, tvecs;
   CameraCalibration cal;
   cal.image_size = image_size;
-  cal.rms_px = cv::calibrateCamera(object, views, image_size, k, d, rvecs, tvecs);
+  // k3 stays 0: a webcam's mild lens does not need it, and a free k3 fitted on boards that
+  // miss the image corners bends the corners by centimetres on the floor.
+  cal.rms_px = cv::calibrateCamera(object, views, image_size, k, d, rvecs, tvecs, cv::CALIB_FIX_K3);
   cal.camera_matrix = cv::Matx33d(k);
   for (int i = 0; i < 5; ++i) cal.distortion[i] = d.at<double>(i);
   cal.views = static_cast<int>(views.size());
