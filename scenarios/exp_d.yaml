@@ -47,7 +47,3 @@ robot_model:
 
 observer:
   rate_hz: 2               # 1920×1080 frames are the loop's main cost; see docs/calibration.md
-
-overhead:
-  position: {x_m: 1.829, y_m: -1.0, z_m: 2.90}   # at the bottom edge, centred (see docs/calibration.md)
-  look_at: {x_m: 1.829, y_m: 1.4, z_m: 0.0}

@@ -17,8 +17,6 @@ robots:
 
 observer:
   rate_hz: 2               # 1920×1080 frames are the loop's main cost; see docs/calibration.md
-  robot_colours:
-    0: {h_min: 105, h_max: 135, s_min: 120, s_max: 255, v_min: 70, v_max: 255}
 
 behavior:
   push_speed_mps: 0.03     # calibrated (was 0.06)
@@ -42,7 +40,3 @@ floor:
 
 robot_model:
   wheel_speed_noise_frac: 0.12  # calibrated (was 0.02): real robots drift apart when pushing
-
-overhead:
-  position: {x_m: 1.829, y_m: -1.0, z_m: 2.90}   # at the bottom edge, centred (see docs/calibration.md)
-  look_at: {x_m: 1.829, y_m: 1.4, z_m: 0.0}

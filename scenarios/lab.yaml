@@ -50,6 +50,11 @@ eye:
 observer:
   red: {h_min: 170, h_max: 10, s_min: 120, s_max: 255, v_min: 70, v_max: 255}
   green: {h_min: 45, h_max: 85, s_min: 120, s_max: 255, v_min: 70, v_max: 255}
+  # The robots' top LEDs (robot 0 blue, robot 1 magenta): SEARCH and the wrong-side test
+  # need the robots' own positions in the image.
+  robot_colours:
+    0: {h_min: 105, h_max: 135, s_min: 120, s_max: 255, v_min: 70, v_max: 255}
+    1: {h_min: 145, h_max: 165, s_min: 120, s_max: 255, v_min: 70, v_max: 255}
   min_blob_area_px: 30
   rate_hz: 10
 

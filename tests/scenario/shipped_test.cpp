@@ -1,6 +1,7 @@
 // Every shipped scenario file loads, and each experiment has the SPEC §6 setup.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 
@@ -102,7 +103,17 @@ TEST(ShippedScenarios, ExperimentSetups) {
   EXPECT_EQ(e.robots.size(), 1u);
   EXPECT_EQ(e.experiment.stop.kind, StopKind::kRobotDocked);
   EXPECT_TRUE(e.experiment.randomise.robot_theta.has_value());
-  EXPECT_EQ(e.observer.robot_colours.size(), 1u);
+  // Every experiment's robots are tracked by their top LEDs (SEARCH needs the positions).
+  for (const char* file : {"scenarios/exp_a.yaml", "scenarios/exp_b.yaml", "scenarios/exp_c.yaml",
+                           "scenarios/exp_d.yaml", "scenarios/exp_e.yaml"}) {
+    const Scenario x = load_scenario(file);
+    for (const RobotConfig& r : x.robots) {
+      const bool tracked =
+          std::any_of(x.observer.robot_colours.begin(), x.observer.robot_colours.end(),
+                      [&](const auto& c) { return c.first == r.id; });
+      EXPECT_TRUE(tracked) << file << " robot " << r.id;
+    }
+  }
 }
 
 // The study files differ from their base only in the parameter studied.
