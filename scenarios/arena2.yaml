@@ -37,3 +37,15 @@ robots:
 overhead:
   position: {x_m: -2.20, y_m: 1.219, z_m: 2.90}
   look_at: {x_m: 1.85, y_m: 1.219, z_m: 0.0}
+
+# Every trial draws its own worn floor on top of the fixed one (SPEC §2: non-uniform friction,
+# bumps and pits where a Khepera gets stuck). Calibrated with Experiments A and B.
+experiment:
+  randomise:
+    floor:
+      patches: 12
+      patch_size_m: [0.2, 0.6]
+      patch_mu: [0.30, 0.65]
+      bumps: 3
+      bump_radius_m: 0.03
+      bump_hold_force_n: [1.5, 3.5]

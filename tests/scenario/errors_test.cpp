@@ -109,6 +109,13 @@ TEST(ScenarioErrors, OutOfRange) {
   expect_text_error("box:\n  pose: {x_m: 5, y_m: 1}\n", 2, "box.pose", "outside the arena");
   expect_text_error("experiment:\n  randomise:\n    box_x_m: [2, 1]\n", 3,
                     "experiment.randomise.box_x_m", "min exceeds max");
+  // The per-trial floor.
+  expect_text_error("experiment:\n  randomise:\n    floor:\n      patches: -1\n", 4,
+                    "experiment.randomise.floor.patches", "out of range");
+  expect_text_error("experiment:\n  randomise:\n    floor:\n      patch_mu: [0.6, 0.3]\n", 4,
+                    "experiment.randomise.floor.patch_mu", "min exceeds max");
+  expect_text_error("experiment:\n  randomise:\n    floor:\n      patch_size_m: [0, 0.3]\n", 4,
+                    "experiment.randomise.floor.patch_size_m.0", "out of range");
 }
 
 TEST(ScenarioErrors, ZeroResolution) {

@@ -113,5 +113,50 @@ TEST(Placement, FixedScenarioKeepsItsPoses) {
   EXPECT_EQ(placed.robots[0].pose.x, p.robots[0].x);
 }
 
+TEST(Placement, WornFloorIsSeededInsideTheArenaAndClearOfTheRobots) {
+  const sim::Scenario sc = sim::load_scenario("scenarios/exp_a.yaml");
+  const sim::FloorRandomisation& fr = sc.experiment.randomise.floor;
+  ASSERT_GT(fr.patches, 0);
+  ASSERT_GT(fr.bumps, 0);
+  const Placement p = draw_placement(sc, 5);
+  const sim::FloorConfig a = draw_floor(sc, p, 9), b = draw_floor(sc, p, 9),
+                         c = draw_floor(sc, p, 10);
+  const std::size_t fixed_patches = sc.floor.patches.size(), fixed_bumps = sc.floor.bumps.size();
+  ASSERT_EQ(a.patches.size(), fixed_patches + fr.patches);
+  ASSERT_EQ(a.bumps.size(), fixed_bumps + fr.bumps);
+  EXPECT_EQ(a.patches.back().area.x_min, b.patches.back().area.x_min);
+  EXPECT_EQ(a.bumps.back().centre.y, b.bumps.back().centre.y);
+  EXPECT_NE(a.patches.back().area.x_min, c.patches.back().area.x_min);
+  for (std::size_t i = fixed_patches; i < a.patches.size(); ++i) {
+    const sim::FrictionPatch& patch = a.patches[i];
+    const double cx = (patch.area.x_min + patch.area.x_max) / 2;
+    const double cy = (patch.area.y_min + patch.area.y_max) / 2;
+    EXPECT_GE(cx, 0.0);
+    EXPECT_LE(cx, sc.arena.width_m);
+    EXPECT_GE(cy, 0.0);
+    EXPECT_LE(cy, sc.arena.length_m);
+    EXPECT_GE(patch.area.x_max - patch.area.x_min, fr.patch_size_m.min - 1e-12);
+    EXPECT_LE(patch.area.y_max - patch.area.y_min, fr.patch_size_m.max + 1e-12);
+    EXPECT_GE(patch.mu, fr.patch_mu.min);
+    EXPECT_LE(patch.mu, fr.patch_mu.max);
+  }
+  for (std::size_t i = fixed_bumps; i < a.bumps.size(); ++i) {
+    const sim::Bump& bump = a.bumps[i];
+    EXPECT_GE(bump.hold_force_n, fr.bump_hold_force_n.min);
+    EXPECT_LE(bump.hold_force_n, fr.bump_hold_force_n.max);
+    for (const sim::Pose2& r : p.robots)
+      EXPECT_GE(std::hypot(r.x - bump.centre.x, r.y - bump.centre.y),
+                sc.robot_model.body_radius_m + bump.radius_m);
+  }
+}
+
+TEST(Placement, NoFloorRandomisationKeepsTheScenarioFloor) {
+  sim::Scenario sc = sim::load_scenario("scenarios/exp_a.yaml");
+  sc.experiment.randomise.floor = sim::FloorRandomisation{};
+  const sim::FloorConfig f = draw_floor(sc, draw_placement(sc, 5), 9);
+  EXPECT_EQ(f.patches.size(), sc.floor.patches.size());
+  EXPECT_EQ(f.bumps.size(), sc.floor.bumps.size());
+}
+
 }  // namespace
 }  // namespace coop::trial

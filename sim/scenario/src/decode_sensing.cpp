@@ -162,17 +162,36 @@ void read_behavior(MapReader& top, BehaviorParams& params) {
   if (!why.empty()) fail(node->where, "behavior", why);
 }
 
-void read_range(MapReader& parent, const std::string& key, std::optional<Range>& out,
-                double scale) {
+/// Reads a range [min, max] (each within `bounds`, then scaled); false if the key is absent.
+bool read_range_value(MapReader& parent, const std::string& key, Range& out, const Bounds& bounds,
+                      double scale = 1.0) {
   const Node* n = parent.take(key);
-  if (!n || n->is_null()) return;
+  if (!n || n->is_null()) return false;
   const std::string path = parent.child_path(key);
   if (!n->is_seq() || n->children.size() != 2) fail(n->where, path, "expected a range [min, max]");
   Range range;
-  range.min = to_number(n->children[0], path + ".0", Bounds::any()) * scale;
-  range.max = to_number(n->children[1], path + ".1", Bounds::any()) * scale;
+  range.min = to_number(n->children[0], path + ".0", bounds) * scale;
+  range.max = to_number(n->children[1], path + ".1", bounds) * scale;
   if (range.min > range.max) fail(n->where, path, "min exceeds max");
   out = range;
+  return true;
+}
+
+void read_range(MapReader& parent, const std::string& key, std::optional<Range>& out,
+                double scale) {
+  Range range;
+  if (read_range_value(parent, key, range, Bounds::any(), scale)) out = range;
+}
+
+void read_floor_randomisation(MapReader& parent, FloorRandomisation& f) {
+  MapReader r(or_empty(parent.take("floor")), parent.child_path("floor"));
+  r.integer("patches", f.patches, Bounds::closed(0, 1000));
+  read_range_value(r, "patch_size_m", f.patch_size_m, Bounds::positive("m"));
+  read_range_value(r, "patch_mu", f.patch_mu, Bounds::closed(0.0, 10.0));
+  r.integer("bumps", f.bumps, Bounds::closed(0, 1000));
+  r.number("bump_radius_m", f.bump_radius_m, Bounds::positive("m"));
+  read_range_value(r, "bump_hold_force_n", f.bump_hold_force_n, Bounds::non_negative("N"));
+  r.finish();
 }
 
 void read_experiment(MapReader& top, ExperimentConfig& exp) {
@@ -204,6 +223,7 @@ void read_experiment(MapReader& top, ExperimentConfig& exp) {
   read_range(d, "robot_theta_deg", rnd.robot_theta, deg);
   d.boolean("dock_robots_behind_box", rnd.dock_robots_behind_box);
   d.number("min_clearance_m", rnd.min_clearance_m, Bounds::non_negative("m"));
+  read_floor_randomisation(d, rnd.floor);
   d.finish();
   r.finish();
 }

@@ -199,6 +199,37 @@ Placement draw_placement(const sim::Scenario& sc, std::uint64_t seed) {
   throw PlacementError(msg.str());
 }
 
+sim::FloorConfig draw_floor(const sim::Scenario& sc, const Placement& p, std::uint64_t seed) {
+  const sim::FloorRandomisation& fr = sc.experiment.randomise.floor;
+  const double w = sc.arena.width_m, l = sc.arena.length_m;
+  Rng rng(seed);
+  sim::FloorConfig floor = sc.floor;
+  for (int i = 0; i < fr.patches; ++i) {
+    const double sx = rng.uniform(fr.patch_size_m.min, fr.patch_size_m.max);
+    const double sy = rng.uniform(fr.patch_size_m.min, fr.patch_size_m.max);
+    const double x = rng.uniform(0.0, w), y = rng.uniform(0.0, l);
+    const double mu = rng.uniform(fr.patch_mu.min, fr.patch_mu.max);
+    floor.patches.push_back(
+        sim::FrictionPatch{sim::Rect{x - sx / 2, y - sy / 2, x + sx / 2, y + sy / 2}, mu});
+  }
+  const double keep_clear = sc.robot_model.body_radius_m + fr.bump_radius_m;
+  for (int i = 0; i < fr.bumps; ++i) {
+    sim::Bump bump;
+    bump.radius_m = fr.bump_radius_m;
+    bump.hold_force_n = rng.uniform(fr.bump_hold_force_n.min, fr.bump_hold_force_n.max);
+    // Redraw the position (bounded) while it lies under a robot's start pose.
+    for (int attempt = 0; attempt < 100; ++attempt) {
+      bump.centre = Vec2{rng.uniform(0.0, w), rng.uniform(0.0, l)};
+      const bool under_robot = std::any_of(p.robots.begin(), p.robots.end(), [&](const Pose2& r) {
+        return std::hypot(r.x - bump.centre.x, r.y - bump.centre.y) < keep_clear;
+      });
+      if (!under_robot) break;
+    }
+    floor.bumps.push_back(bump);
+  }
+  return floor;
+}
+
 sim::Scenario apply_placement(const sim::Scenario& scenario, const Placement& p) {
   sim::Scenario out = scenario;
   out.box.pose = p.box;

@@ -26,7 +26,13 @@ namespace coop::trial {
 namespace {
 
 // Seed streams of one trial: each consumer gets its own, derived from the trial seed.
-enum Stream : std::uint64_t { kPlacement = 0, kWorld = 1, kRender = 2, kController = 16 };
+enum Stream : std::uint64_t {
+  kPlacement = 0,
+  kWorld = 1,
+  kRender = 2,
+  kFloor = 3,
+  kController = 16
+};
 
 // One OSMesa context per process: creation compiles shaders (tens of ms); trials reuse it.
 sim::render::RenderContext& render_context() {
@@ -96,7 +102,8 @@ TrialOutput run_trial(const sim::Scenario& scenario, const TrialOptions& opt) {
   const std::uint64_t seed =
       trial_seed(opt.base_seed.value_or(scenario.experiment.seed), opt.trial);
   const Placement placement = draw_placement(scenario, derive_seed(seed, kPlacement));
-  const sim::Scenario sc = apply_placement(scenario, placement);
+  sim::Scenario sc = apply_placement(scenario, placement);
+  sc.floor = draw_floor(sc, placement, derive_seed(seed, kFloor));
 
   sim::World world(sc, derive_seed(seed, kWorld));
   sim::render::SceneRenderer renderer(render_context(), sc, derive_seed(seed, kRender));

@@ -57,8 +57,8 @@ struct Bump {
 };
 
 struct FloorConfig {
-  double box_mu = 0.35;     ///< box–floor Coulomb friction coefficient
-  double robot_mu = 0.6;    ///< tyre–floor friction (bounds the drive force)
+  double box_mu = 0.35;   ///< box–floor Coulomb friction coefficient
+  double robot_mu = 0.6;  ///< tyre–floor friction (bounds the drive force)
   std::vector<FrictionPatch> patches;
   std::vector<Bump> bumps;
   Rgb8 colour{150, 140, 125};
@@ -70,10 +70,10 @@ enum class MarkerKind { kPatch, kCube };
 /// long side faces below it; cubes stand on the floor against each end face.
 struct MarkerConfig {
   MarkerKind kind = MarkerKind::kPatch;
-  double size_m = 0.114;        ///< side of the square patch or cube
-  double inset_m = 0.07;        ///< box end to patch centre, along the box axis (patches)
-  bool on_top = true;           ///< patches: on the top face
-  bool on_sides = true;         ///< patches: on both long side faces
+  double size_m = 0.114;  ///< side of the square patch or cube
+  double inset_m = 0.07;  ///< box end to patch centre, along the box axis (patches)
+  bool on_top = true;     ///< patches: on the top face
+  bool on_sides = true;   ///< patches: on both long side faces
   Rgb8 colour{200, 20, 25};
 };
 
@@ -82,10 +82,10 @@ struct BoxConfig {
   double width_m = 0.112;
   double height_m = 0.183;
   double mass_kg = 0.35;
-  Pose2 pose;                   ///< centre and heading of the long axis
+  Pose2 pose;                     ///< centre and heading of the long axis
   double robot_contact_mu = 0.5;  ///< robot–box contact friction
   MarkerConfig markers;
-  Rgb8 colour{176, 140, 96};    ///< cardboard
+  Rgb8 colour{176, 140, 96};  ///< cardboard
 };
 
 struct GoalConfig {
@@ -94,7 +94,7 @@ struct GoalConfig {
   double height_m = 0.15;
   Pose2 pose;
   Rgb8 colour{40, 220, 60};
-  bool solid = true;            ///< a physical obstacle the box touches
+  bool solid = true;  ///< a physical obstacle the box touches
 };
 
 /// The Khepera IV model (SPEC section 3); defaults are the robot's.
@@ -102,15 +102,15 @@ struct RobotModel {
   double body_radius_m = 0.0704;
   double body_height_m = 0.0577;
   double mass_kg = 0.54;
-  double wheel_base_m = 0.1054;           ///< axle length: distance between the wheels
+  double wheel_base_m = 0.1054;  ///< axle length: distance between the wheels
   double wheel_radius_m = 0.021;
-  double max_drive_force_n = 3.0;         ///< bounded tracking force per wheel, newtons
-  double accel_limit_mps2 = 0.20;         ///< speed-profile ramp (300 units/s²)
-  double wheel_speed_noise_frac = 0.02;   ///< relative SD of the actual wheel speed, seeded
-  double ir_noise_sd = 6.0;               ///< IR value noise SD, sensor units
+  double max_drive_force_n = 3.0;        ///< bounded tracking force per wheel, newtons
+  double accel_limit_mps2 = 0.20;        ///< speed-profile ramp (300 units/s²)
+  double wheel_speed_noise_frac = 0.02;  ///< relative SD of the actual wheel speed, seeded
+  double ir_noise_sd = 6.0;              ///< IR value noise SD, sensor units
   double ir_ring_radius_m = 0.070;
   double ir_height_m = 0.0145;
-  double ir_cone_half_angle_rad = 0.2;    ///< each sensor's narrow cone
+  double ir_cone_half_angle_rad = 0.2;  ///< each sensor's narrow cone
 };
 
 struct RobotConfig {
@@ -135,10 +135,10 @@ struct Intrinsics {
 
 /// The Observer's webcam, high in a corner.
 struct OverheadCameraConfig {
-  Vec3 position;             ///< metres
-  Vec3 look_at;              ///< metres, a point on the optical axis
+  Vec3 position;  ///< metres
+  Vec3 look_at;   ///< metres, a point on the optical axis
   Intrinsics intrinsics;
-  double noise_sd = 2.0;     ///< additive Gaussian pixel noise, 0–255 scale
+  double noise_sd = 2.0;  ///< additive Gaussian pixel noise, 0–255 scale
   double blur_sigma_px = 0.0;
   double rate_hz = 10.0;
 };
@@ -183,6 +183,17 @@ struct Range {
   double min = 0.0, max = 0.0;
 };
 
+/// A worn floor drawn anew for every trial: friction patches and bumps at uniform positions
+/// over the arena, added to the scenario's fixed ones. Zero counts draw nothing.
+struct FloorRandomisation {
+  int patches = 0;
+  Range patch_size_m{0.2, 0.5};  ///< side lengths of each axis-aligned patch
+  Range patch_mu{0.3, 0.6};      ///< box–floor μ on a patch
+  int bumps = 0;
+  double bump_radius_m = 0.03;
+  Range bump_hold_force_n{1.0, 3.0};
+};
+
 /// Per-trial randomisation; an empty optional keeps the scenario's value.
 struct Randomisation {
   std::optional<Range> box_x, box_y, box_theta;
@@ -191,6 +202,7 @@ struct Randomisation {
   /// Exp A–D: robots start docked behind the box (away from the goal), one towards each end.
   bool dock_robots_behind_box = false;
   double min_clearance_m = 0.05;  ///< between placed objects and to the walls
+  FloorRandomisation floor;
 };
 
 struct ExperimentConfig {

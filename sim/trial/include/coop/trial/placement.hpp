@@ -40,6 +40,12 @@ Placement draw_placement(const sim::Scenario& scenario, std::uint64_t seed);
 /// The scenario with the placement's poses written in.
 sim::Scenario apply_placement(const sim::Scenario& scenario, const Placement& placement);
 
+/// The trial's worn floor: the scenario's patches and bumps plus those that
+/// experiment.randomise.floor draws with `seed` (uniform over the arena; bumps keep clear of
+/// the robots' start positions, so no robot starts trapped).
+sim::FloorConfig draw_floor(const sim::Scenario& scenario, const Placement& placement,
+                            std::uint64_t seed);
+
 /// The poses of two robots docked behind a box (side away from the goal, facing it, one towards
 /// each end); robot k of n is spread over [-kDockEndFraction, +kDockEndFraction] of the length.
 std::vector<sim::Pose2> docked_robot_poses(const sim::Scenario& scenario, const sim::Pose2& box,
