@@ -192,23 +192,32 @@ void Controller::tick_cooperative(double now_s) {
         }
         return;
       }
-      if (box_.delta_px <= params_.d1d2_threshold_px &&
-          box_.mean_px() < saved_.mean_px() - params_.progress_min_px) {
-        // Still aligned and closer: wait for the peer again and push again.
-        status_ = Status::kWaiting;
-        phase_ = Phase::kWait;
-        state_deadline_s_ = now_s + params_.peer_wait_timeout_s;
-        save_ir_baseline();
-      } else {
-        enter(BehaviorState::kReadyToPush,
-              box_.delta_px > params_.d1d2_threshold_px ? "delta above threshold after push"
-                                                        : "no progress after push",
-              now_s);
-      }
+      cooperative_push_done(now_s);
       return;
     default:
       phase_ = Phase::kWait;
       return;
+  }
+}
+
+void Controller::cooperative_push_done(double now_s) {
+  const bool progress = box_.mean_px() < saved_.mean_px() - params_.progress_min_px;
+  stalled_pushes_ = progress ? 0 : stalled_pushes_ + 1;
+  if (stalled_pushes_ >= params_.stalled_push_limit) {
+    // Pushing gets nowhere: back off to see the box again (the side test follows).
+    stalled_pushes_ = 0;
+    enter(BehaviorState::kBackoff, "pushes made no progress", now_s);
+  } else if (box_.delta_px <= params_.d1d2_threshold_px && progress) {
+    // Still aligned and closer: wait for the peer again and push again.
+    status_ = Status::kWaiting;
+    phase_ = Phase::kWait;
+    state_deadline_s_ = now_s + params_.peer_wait_timeout_s;
+    save_ir_baseline();
+  } else {
+    enter(BehaviorState::kReadyToPush,
+          box_.delta_px > params_.d1d2_threshold_px ? "delta above threshold after push"
+                                                    : "no progress after push",
+          now_s);
   }
 }
 
@@ -219,7 +228,7 @@ void Controller::tick_backoff(double now_s) {
     backoff_streak_ = 0;
     enter(BehaviorState::kJerk, "stuck: backoffs in a row", now_s);
   } else if (blob_.seen) {
-    enter(BehaviorState::kApproach, "backed off, red seen", now_s);
+    box_found_decide(now_s);
   } else {
     enter(BehaviorState::kSearch, "backed off, no red", now_s);
   }

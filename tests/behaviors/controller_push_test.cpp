@@ -224,6 +224,19 @@ TEST(CooperativePush, ProgressPushesAgainElseReadyToPush) {
   EXPECT_EQ(rig.last_transition().stimulus, "no progress after push");
 }
 
+TEST(CooperativePush, PushesThatGetNowhereEndInBackoff) {
+  Rig rig;
+  rig.params.stalled_push_limit = 2;
+  rig.robot.set_peer(2, Status::kWaiting, 0.0);
+  start_cooperating(rig);
+  measure_push_s(rig);  // the box does not move: the first stalled push docks again
+  ASSERT_TRUE(rig.run_until_state(BehaviorState::kReadyToPush, 2.0));
+  ASSERT_TRUE(rig.run_until_state(BehaviorState::kCooperativePush, 1.0));
+  measure_push_s(rig);  // the second in a row: back off and look again
+  ASSERT_TRUE(rig.run_until_state(BehaviorState::kBackoff, 2.0));
+  EXPECT_EQ(rig.last_transition().stimulus, "pushes made no progress");
+}
+
 TEST(CooperativePush, TwoRobotsStartTogether) {
   Rig a(1), b(2);
   for (Rig* r : {&a, &b}) {

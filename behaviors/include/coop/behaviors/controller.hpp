@@ -95,6 +95,7 @@ class Controller {
   void tick_ready(double now_s);
   void tick_align(double now_s);
   void tick_cooperative(double now_s);
+  void cooperative_push_done(double now_s);  ///< after a push: again, READY, or BACKOFF
   void tick_backoff(double now_s);
   void tick_go_around(double now_s);
   void tick_jerk(double now_s);
@@ -103,7 +104,7 @@ class Controller {
   void search_random_spin(double now_s);
   void search_end_leg(double now_s);
   void search_start_leg(double duration_s, double now_s);
-  bool box_found_decide(double now_s);  ///< red seen in SEARCH: picks GO AROUND or APPROACH
+  bool box_found_decide(double now_s);  ///< red (re)found: picks GO AROUND or APPROACH
 
   // Queries on this tick's readings.
   int ir_front() const;
@@ -158,6 +159,7 @@ class Controller {
   std::uint32_t push_end_seq_ = 0;
   double push_end_s_ = 0.0;
   int backoff_streak_ = 0;
+  int stalled_pushes_ = 0;  ///< COOPERATIVE PUSHes in a row that made no progress
   double last_red_s_ = 0.0;
   double yield_until_s_ = -1.0;
   int jerk_index_ = 0;

@@ -56,6 +56,9 @@ struct BehaviorParams {
   double align_yield_s = 3.0;        ///< ALIGN: after yielding, leave the peer this long to start
   double progress_min_px = 2.0;  ///< change of Δ or box distance that counts as progress, pixels
   int backoff_stuck_count = 3;   ///< BACKOFFs in a row (no docking between) that lead to JERK
+  /// COOPERATIVE PUSHes in a row without progress after which the robot backs off to look
+  /// again (a robot on the wrong side, or a stuck box), instead of docking and pushing again.
+  int stalled_push_limit = 2;
   double go_around_timeout_s = 60.0;  ///< GO AROUND BOX gives up (→ SEARCH) after this
   double go_around_extra_s =
       3.0;  ///< GO AROUND BOX: keep following this long once on the right side
