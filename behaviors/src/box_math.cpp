@@ -8,16 +8,16 @@ namespace {
 
 constexpr double kPi = 3.14159265358979323846;
 
-double distance_px(const PixelPoint& a, const PixelPoint& b) {
-  return std::hypot(a.x_px - b.x_px, a.y_px - b.y_px);
-}
-
 // z of (b − a) × (p − a).
 double cross_px2(const PixelPoint& a, const PixelPoint& b, const PixelPoint& p) {
   return (b.x_px - a.x_px) * (p.y_px - a.y_px) - (b.y_px - a.y_px) * (p.x_px - a.x_px);
 }
 
 }  // namespace
+
+double distance_px(const PixelPoint& a, const PixelPoint& b) {
+  return std::hypot(a.x_px - b.x_px, a.y_px - b.y_px);
+}
 
 BoxMeasure measure_box(const ObserverPoints& points) {
   BoxMeasure m;
@@ -56,7 +56,12 @@ bool robot_on_wrong_side(const ObserverPoints& points, const PixelPoint& robot, 
   if (axis_px > 0.0) {
     const double goal_off = cross_px2(a, b, points.goal) / axis_px;
     const double robot_off = cross_px2(a, b, robot) / axis_px;
-    if (std::fabs(goal_off) > margin_px) return goal_off * robot_off > 0.0;
+    const PixelPoint mid = box_centroid(points);
+    const double along = ((robot.x_px - mid.x_px) * (b.x_px - a.x_px) +
+                          (robot.y_px - mid.y_px) * (b.y_px - a.y_px)) /
+                         axis_px;
+    if (std::fabs(goal_off) > margin_px)
+      return goal_off * robot_off > 0.0 && std::fabs(along) <= 0.5 * axis_px + margin_px;
   }
   // The box points at the goal (or the markers coincide): no side to speak of.
   return distance_px(robot, points.goal) < distance_px(box_centroid(points), points.goal);

@@ -35,9 +35,8 @@ void Controller::search_start_leg(double duration_s, double now_s) {
 void Controller::search_end_leg(double now_s) {
   drive(0.0, 0.0);
   const PixelPoint end = self_;
-  heading_known_ = leg_start_.valid && end.valid &&
-                   std::hypot(end.x_px - leg_start_.x_px, end.y_px - leg_start_.y_px) >=
-                       params_.search_min_move_px;
+  heading_known_ =
+      leg_start_.valid && end.valid && distance_px(end, leg_start_) >= params_.search_min_move_px;
   if (!heading_known_) {
     search_random_spin(now_s);
     return;
@@ -165,6 +164,12 @@ void Controller::tick_go_around(double now_s) {
   }
   if (now_s - ga_contact_s_ >= params_.go_around_lost_s) {
     enter(BehaviorState::kSearch, "go-around: lost the box", now_s);
+    return;
+  }
+  if (self_.valid && box_.valid &&
+      distance_px(self_, box_centroid(points_)) >
+          params_.go_around_max_range * distance_px(points_.marker_a, points_.marker_b)) {
+    enter(BehaviorState::kSearch, "go-around: left the box", now_s);
     return;
   }
 

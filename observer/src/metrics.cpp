@@ -94,14 +94,17 @@ TrialMetrics compute_metrics(const std::vector<TraceSample>& raw, const MetricsO
   }
   m.angular_displacement_deg = axis_angle_deg(first, last);
 
+  if (const auto goal = goal_near(trace, picked.back()))
+    m.final_distance = cv::norm(last.box_centroid() - *goal);
   if (const auto goal = goal_near(trace, picked.front())) {
-    m.d_optimal = cv::norm(first.box_centroid() - *goal);
+    // The optimal path runs straight into the goal region, whose radius is where this box
+    // entered it: a path that stops 160 px short is not penalised for the 160 px.
+    const double entered_at = reached && !std::isnan(m.final_distance) ? m.final_distance : 0.0;
+    m.d_optimal = std::max(0.0, cv::norm(first.box_centroid() - *goal) - entered_at);
     if (m.d_actual > 0.0) m.path_efficiency = m.d_optimal / m.d_actual;
   } else {
     m.d_optimal = kNaN;
   }
-  if (const auto goal = goal_near(trace, picked.back()))
-    m.final_distance = cv::norm(last.box_centroid() - *goal);
   return m;
 }
 

@@ -39,6 +39,9 @@ TEST(BoxMath, WrongSideByTheBoxAxis) {
   const ObserverPoints p = mock::make_points(400, 300, 600, 300, 500, 100, 1, 0.0);
   EXPECT_TRUE(robot_on_wrong_side(p, PixelPoint{450, 250, true}, 10.0));
   EXPECT_FALSE(robot_on_wrong_side(p, PixelPoint{450, 350, true}, 10.0));
+  // Beyond a marker's end, on the goal's side: at the box's end, not in the way.
+  EXPECT_FALSE(robot_on_wrong_side(p, PixelPoint{650, 250, true}, 10.0));
+  EXPECT_TRUE(robot_on_wrong_side(p, PixelPoint{605, 250, true}, 10.0));
   // Goal on the axis (the box points at it): nearer to the goal than the centroid is wrong.
   const ObserverPoints q = mock::make_points(400, 300, 600, 300, 900, 300, 1, 0.0);
   EXPECT_TRUE(robot_on_wrong_side(q, PixelPoint{700, 320, true}, 10.0));

@@ -138,6 +138,24 @@ TEST(GoAround, FollowsTheOutlineUntilOnTheCorrectSide) {
   EXPECT_EQ(rig.last_transition().stimulus, "far side reached, red seen");
 }
 
+TEST(GoAround, FollowingAWallAwayFromTheBoxGivesUp) {
+  Rig rig;
+  rig.robot.observer().robots.push_back(RobotPoint{1, PixelPoint{700, 300, true}});
+  place_box(rig);
+  const int target = static_cast<int>(ir_value_at_distance(rig.params.go_around_distance_m));
+  rig.robot.set_front_ir(target + 20, target + 40, target + 20);
+  rig.start(BehaviorState::kGoAround);
+  rig.run_for(2.5);  // at the box, the quarter turn
+  rig.robot.set_front_ir(100, 100, 150);
+  rig.robot.set_ir(IrReadings::kRight, target);  // something on the right to follow
+  rig.run_for(0.5);
+  EXPECT_EQ(rig.state(), BehaviorState::kGoAround);
+  // The Observer sees the robot 1.5 marker separations from the box: that is a wall.
+  rig.robot.observer().robots[0].point = PixelPoint{750, 480 - 360, true};
+  ASSERT_TRUE(rig.run_until_state(BehaviorState::kSearch, 1.0));
+  EXPECT_EQ(rig.last_transition().stimulus, "go-around: left the box");
+}
+
 std::vector<mock::WheelCommand> scripted_run(std::uint64_t seed, std::vector<Transition>* log) {
   Rig rig;
   start_searching(rig, 0.7, false, seed);

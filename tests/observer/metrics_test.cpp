@@ -113,6 +113,9 @@ TEST(Metrics, GoalRadiusEndsThePath) {
   EXPECT_DOUBLE_EQ(m.completion_time_s, 9.0);  // centroid at 550: 150 px from the goal
   EXPECT_DOUBLE_EQ(m.d_actual, 450.0);
   EXPECT_DOUBLE_EQ(m.final_distance, 150.0);
+  // The optimal path ends where the region begins: a straight push is fully efficient.
+  EXPECT_DOUBLE_EQ(m.d_optimal, 600.0 - 150.0);
+  EXPECT_DOUBLE_EQ(m.path_efficiency, 1.0);
 }
 
 TEST(Metrics, InvalidSamplesAndMissingGoal) {

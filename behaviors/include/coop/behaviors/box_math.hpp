@@ -20,6 +20,9 @@ struct BoxMeasure {
 
 BoxMeasure measure_box(const ObserverPoints& points);
 
+/// Distance between two image points, pixels.
+double distance_px(const PixelPoint& a, const PixelPoint& b);
+
 /// T = clamp(k·(D1 + D2)/2, T_min, T_max), seconds.
 double push_duration_s(const BehaviorParams& params, double d1_px, double d2_px);
 
@@ -30,9 +33,10 @@ PixelPoint box_centroid(const ObserverPoints& points);
 PixelPoint find_robot_point(const ObserverPoints& points, int robot_id);
 
 /// Is `robot` between the box and the goal? The robot is on the wrong side when it lies on the
-/// goal's side of the box's long axis (the line through both markers); when the goal is within
-/// `margin_px` of that line (the box points at the goal) the test falls back to "the robot is
-/// nearer the goal than the box centroid is". Needs the markers, the goal and `robot` valid.
+/// goal's side of the box's long axis (the line through both markers) and not beyond either
+/// marker by more than `margin_px` (a robot at the box's end is not in the way); when the goal is
+/// within `margin_px` of that line (the box points at the goal) the test falls back to "the robot
+/// is nearer the goal than the box centroid is". Needs the markers, the goal and `robot` valid.
 bool robot_on_wrong_side(const ObserverPoints& points, const PixelPoint& robot, double margin_px);
 
 /// Angle of a pixel displacement, radians, atan2(dy, dx) in image axes (x right, y down).

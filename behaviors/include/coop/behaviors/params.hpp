@@ -63,6 +63,9 @@ struct BehaviorParams {
   double go_around_extra_s =
       3.0;  ///< GO AROUND BOX: keep following this long once on the right side
   double go_around_lost_s = 6.0;  ///< GO AROUND BOX: box out of IR range this long → SEARCH
+  /// GO AROUND BOX: farther from the box centroid than this many marker separations (Observer
+  /// image) means the robot is following a wall, not the box → SEARCH.
+  double go_around_max_range = 1.0;
 };
 
 /// One parameter's key, bounds and place in BehaviorParams: one table serves every loader.

@@ -40,10 +40,10 @@ struct TrialMetrics {
   bool ok = false;                 ///< at least one sample with both markers
   bool reached_goal = false;       ///< a stop sample or the goal radius was reached
   double completion_time_s = 0.0;  ///< trial start to the stop (or to the last sample)
-  double d_optimal = 0.0;          ///< start centroid to the goal, trace units
-  double d_actual = 0.0;           ///< sampled centroid path length up to the stop, trace units
-  double path_efficiency = 0.0;    ///< d_optimal / d_actual (NaN if the box never moved)
-  double angular_displacement_deg = 0.0;             ///< marker axis, start against end
+  double d_optimal = 0.0;  ///< start centroid to the goal region's edge (see docs), trace units
+  double d_actual = 0.0;   ///< sampled centroid path length up to the stop, trace units
+  double path_efficiency = 0.0;           ///< d_optimal / d_actual (NaN if the box never moved)
+  double angular_displacement_deg = 0.0;  ///< marker axis, start against end
   double cumulative_angular_displacement_deg = 0.0;  ///< sum over consecutive path samples
   double final_distance = 0.0;    ///< centroid to goal at the end, trace units (NaN: no goal)
   std::vector<cv::Point2d> path;  ///< the sampled box-centroid path
