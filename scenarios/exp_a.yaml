@@ -4,7 +4,6 @@
 extends: arena1.yaml
 
 box:
-  mass_kg: 0.6            # calibrated (was 0.35): one robot alone barely moves it
   pose: {x_m: 1.829, y_m: 0.25, theta_deg: 0}
 
 goal:
@@ -20,7 +19,6 @@ robots:
     top_led: [255, 40, 200]
 
 behavior:
-  push_speed_mps: 0.03     # calibrated (was 0.06)
   d1d2_threshold_px: 20
   push_min_s: 4
   push_max_s: 6
@@ -33,12 +31,3 @@ experiment:
   stop: {kind: box_touches_goal}
   randomise:
     dock_robots_behind_box: true
-
-floor:
-  box_mu: 0.45            # calibrated (was 0.35)
-
-robot_model:
-  wheel_speed_noise_frac: 0.12  # calibrated (was 0.02): real robots drift apart when pushing
-
-observer:
-  rate_hz: 2               # 1920×1080 frames are the loop's main cost; see docs/calibration.md

@@ -4,7 +4,6 @@
 extends: arena2.yaml
 
 box:
-  mass_kg: 0.6            # calibrated (was 0.35): one robot alone barely moves it
   pose: {x_m: 0.75, y_m: 0.65, theta_deg: 45}
   markers:
     kind: cube
@@ -23,7 +22,6 @@ robots:
     top_led: [255, 40, 200]
 
 behavior:
-  push_speed_mps: 0.03     # calibrated (was 0.06)
   d1d2_threshold_px: 30
   push_min_s: 4
   push_max_s: 6
@@ -36,12 +34,3 @@ experiment:
   stop: {kind: centroid_within_px, within_px: 40, or_touches: false}
   randomise:
     dock_robots_behind_box: true
-
-floor:
-  box_mu: 0.45            # calibrated (was 0.35)
-
-robot_model:
-  wheel_speed_noise_frac: 0.12  # calibrated (was 0.02): real robots drift apart when pushing
-
-observer:
-  rate_hz: 2               # 1920×1080 frames are the loop's main cost; see docs/calibration.md

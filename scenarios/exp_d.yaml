@@ -4,7 +4,6 @@
 extends: arena1.yaml
 
 box:
-  mass_kg: 0.6            # calibrated (was 0.35): one robot alone barely moves it
   pose: {x_m: 1.829, y_m: 0.70, theta_deg: 0}
 
 goal:
@@ -19,7 +18,6 @@ robots:
     top_led: [255, 40, 200]
 
 behavior:
-  push_speed_mps: 0.03     # calibrated (was 0.06)
   d1d2_threshold_px: 40
   push_min_s: 4
   push_max_s: 6
@@ -38,12 +36,3 @@ experiment:
     goal_y_m: [2.40, 3.15]
     dock_robots_behind_box: true
     min_clearance_m: 0.05
-
-floor:
-  box_mu: 0.45            # calibrated (was 0.35)
-
-robot_model:
-  wheel_speed_noise_frac: 0.12  # calibrated (was 0.02): real robots drift apart when pushing
-
-observer:
-  rate_hz: 2               # 1920×1080 frames are the loop's main cost; see docs/calibration.md

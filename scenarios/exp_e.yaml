@@ -4,7 +4,6 @@
 extends: arena1.yaml
 
 box:
-  mass_kg: 0.6            # calibrated (was 0.35): one robot alone barely moves it
   pose: {x_m: 1.829, y_m: 1.40, theta_deg: 0}
 
 goal:
@@ -15,11 +14,7 @@ robots:
     pose: {x_m: 0.50, y_m: 0.50, theta_deg: 45}
     top_led: [40, 40, 255]
 
-observer:
-  rate_hz: 2               # 1920×1080 frames are the loop's main cost; see docs/calibration.md
-
 behavior:
-  push_speed_mps: 0.03     # calibrated (was 0.06)
   d1d2_threshold_px: 40
 
 experiment:
@@ -34,9 +29,3 @@ experiment:
     robot_theta_deg: [-180, 180]
     dock_robots_behind_box: false
     min_clearance_m: 0.05
-
-floor:
-  box_mu: 0.45            # calibrated (was 0.35)
-
-robot_model:
-  wheel_speed_noise_frac: 0.12  # calibrated (was 0.02): real robots drift apart when pushing

@@ -3,7 +3,7 @@
 # thresholds, and the simulation rates. An arena file extends this and adds the arena, the
 # floor's peculiarities, the camera's pose and default placements.
 floor:
-  box_mu: 0.35        # cardboard on worn lab floor (to be calibrated)
+  box_mu: 0.45        # cardboard on worn lab floor; calibrated (docs/calibration.md)
   robot_mu: 0.6
   colour: [150, 140, 125]
 
@@ -11,7 +11,7 @@ box:
   length_m: 0.838     # 33 in
   width_m: 0.112      # 4.4 in
   height_m: 0.183     # 7.2 in
-  mass_kg: 0.35       # light cardboard (calibration parameter)
+  mass_kg: 0.6        # light cardboard; calibrated: one robot alone barely moves it
   robot_contact_mu: 0.5
   colour: [176, 140, 96]
   markers:
@@ -56,8 +56,16 @@ observer:
     0: {h_min: 105, h_max: 135, s_min: 120, s_max: 255, v_min: 70, v_max: 255}
     1: {h_min: 145, h_max: 165, s_min: 120, s_max: 255, v_min: 70, v_max: 255}
   min_blob_area_px: 30
-  rate_hz: 10
+  rate_hz: 2          # 1920×1080 frames are the loop's main cost (docs/calibration.md)
 
 timing:
   physics_hz: 100
   control_hz: 20
+
+# The robots as they behaved in the thesis's runs (calibrated with Experiments A and B).
+robot_model:
+  wheel_speed_noise_frac: 0.12  # real robots drift apart when pushing
+
+behavior:
+  push_speed_mps: 0.045
+  backoff_after_push: 1         # re-dock after every push (docs/behaviors.md, "After a push")

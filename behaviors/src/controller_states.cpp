@@ -207,6 +207,9 @@ void Controller::cooperative_push_done(double now_s) {
     // Pushing gets nowhere: back off to see the box again (the side test follows).
     stalled_pushes_ = 0;
     enter(BehaviorState::kBackoff, "pushes made no progress", now_s);
+  } else if (box_.delta_px <= params_.d1d2_threshold_px && progress &&
+             params_.backoff_after_push != 0) {
+    enter(BehaviorState::kBackoff, "push done: back off to see the box", now_s);
   } else if (box_.delta_px <= params_.d1d2_threshold_px && progress) {
     // Still aligned and closer: wait for the peer again and push again.
     status_ = Status::kWaiting;

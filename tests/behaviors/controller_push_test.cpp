@@ -224,6 +224,20 @@ TEST(CooperativePush, ProgressPushesAgainElseReadyToPush) {
   EXPECT_EQ(rig.last_transition().stimulus, "no progress after push");
 }
 
+TEST(CooperativePush, BackoffAfterPushRedocksAfterProgress) {
+  Rig rig;
+  rig.params.backoff_after_push = 1;
+  rig.robot.set_peer(2, Status::kWaiting, 0.0);
+  start_cooperating(rig);
+  measure_push_s(rig);
+  ObserverPoints p = rig.robot.observer();
+  p.marker_a.y_px -= 50;  // the box came 50 px nearer the goal, still aligned
+  p.marker_b.y_px -= 50;
+  rig.robot.set_observer(p);
+  ASSERT_TRUE(rig.run_until_state(BehaviorState::kBackoff, 2.0));
+  EXPECT_EQ(rig.last_transition().stimulus, "push done: back off to see the box");
+}
+
 TEST(CooperativePush, PushesThatGetNowhereEndInBackoff) {
   Rig rig;
   rig.params.stalled_push_limit = 2;

@@ -59,6 +59,10 @@ struct BehaviorParams {
   /// COOPERATIVE PUSHes in a row without progress after which the robot backs off to look
   /// again (a robot on the wrong side, or a stuck box), instead of docking and pushing again.
   int stalled_push_limit = 2;
+  /// 1: after every COOPERATIVE PUSH that made progress, BACKOFF and dock again before the next
+  /// (the thesis's loop: in contact the eye is blind, so the robot backs off to see the box
+  /// again); 0: stay docked and push again at once.
+  int backoff_after_push = 0;
   double go_around_timeout_s = 60.0;  ///< GO AROUND BOX gives up (→ SEARCH) after this
   double go_around_extra_s =
       3.0;  ///< GO AROUND BOX: keep following this long once on the right side
