@@ -1,8 +1,8 @@
 # Arena 1 of the thesis: 12 × 11 ft (3.658 × 3.353 m). The Observer's webcam hangs near the
-# ceiling (9.5 ft = 2.90 m), 1 m beyond the arena's top edge (the goals' side), centred, looking
-# back across it, so the floor appears as a trapezoid (the top edge near, at the image bottom).
-# Why there: docs/calibration.md (image alignment is world alignment on A's push line, and
-# B's 160 px stop is the thesis's ≈ 370 mm only with the camera near B's goal).
+# ceiling (9.5 ft = 2.90 m), 1 m beyond the arena's bottom edge (the boxes' side), centred,
+# looking across it, so the floor appears as a trapezoid (the bottom edge near, at the image
+# bottom). Why there: docs/calibration.md (image alignment D1 = D2 is world alignment on A's
+# and B's push lines within 3°; from the top edge B's was 31° off).
 # World frame: origin at the bottom-left corner, x along the 12 ft side, y along the 11 ft side.
 extends: lab.yaml
 
@@ -40,8 +40,8 @@ robots:
     top_led: [255, 40, 200]
 
 overhead:
-  position: {x_m: 1.829, y_m: 4.353, z_m: 2.90}
-  look_at: {x_m: 1.829, y_m: 2.00, z_m: 0.0}
+  position: {x_m: 1.829, y_m: -1.0, z_m: 2.90}
+  look_at: {x_m: 1.829, y_m: 1.35, z_m: 0.0}
 
 # Every trial draws its own worn floor on top of the fixed one (SPEC §2: non-uniform friction,
 # bumps and pits where a Khepera gets stuck). Calibrated with Experiments A and B.

@@ -159,7 +159,7 @@ FloorFit calibrate_and_check(const sim::Scenario& sc, const Checkerboard& floor_
 TEST(RenderedCalibration, Arena1Within10mmAndArena2FarEndWithin30mm) {
   const sim::Scenario sc1 = sim::load_scenario("scenarios/arena1.yaml");
   Checkerboard board1;
-  board1.pose = sim::Pose2{1.6, 1.5, 0.0};
+  board1.pose = sim::Pose2{1.8, 1.8, 0.0};  // mid-arena, as a user would lay it
   std::vector<cv::Point2d> grid;
   for (double x = 0.05; x < sc1.arena.width_m; x += 0.3)
     for (double y = 0.05; y < sc1.arena.length_m; y += 0.3) grid.emplace_back(x, y);
