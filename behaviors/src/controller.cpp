@@ -218,6 +218,7 @@ void Controller::enter(BehaviorState next, const char* stimulus, double now_s, b
     }
     case BehaviorState::kGoAround:
       status_ = Status::kInactive;
+      forget_wrong_end();  // it will dock elsewhere
       state_deadline_s_ = now_s + params_.go_around_timeout_s;
       ga_correct_since_s_ = -1.0;
       ga_contact_s_ = now_s;

@@ -89,6 +89,13 @@ void Controller::tick_align(double now_s) {
         phase_ = Phase::kWait;
         return;
       }
+      if (box_.valid && memory_says_wrong_end()) {
+        status_ = Status::kInactive;
+        yield_until_s_ = now_s + params_.align_yield_s;
+        save_ir_baseline();
+        phase_ = Phase::kWait;
+        return;
+      }
       if (!box_.valid) {
         if (now_s >= entered_s_ + params_.observer_wait_s) {
           enter(BehaviorState::kBackoff, "no Observer points", now_s);
@@ -135,6 +142,8 @@ void Controller::tick_align(double now_s) {
       } else {
         status_ = Status::kInactive;
         yield_until_s_ = now_s + params_.align_yield_s;
+        wrong_end_sign_ = saved_.d1_px > saved_.d2_px ? 1 : -1;
+        left_turn_for_memory_ = false;
         enter(BehaviorState::kBackoff, "delta did not shrink: yield", now_s);
       }
       return;
@@ -200,7 +209,24 @@ void Controller::tick_cooperative(double now_s) {
   }
 }
 
+bool Controller::memory_says_wrong_end() {
+  if (params_.remember_wrong_end == 0 || wrong_end_sign_ == 0) return false;
+  const int sign = box_.d1_px > box_.d2_px ? 1 : -1;
+  if (sign != wrong_end_sign_ || left_turn_for_memory_) {
+    forget_wrong_end();  // tilted the other way, or the peer had its turn: try by trial again
+    return false;
+  }
+  left_turn_for_memory_ = true;
+  return true;
+}
+
+void Controller::forget_wrong_end() {
+  wrong_end_sign_ = 0;
+  left_turn_for_memory_ = false;
+}
+
 void Controller::cooperative_push_done(double now_s) {
+  forget_wrong_end();
   const bool progress = box_.mean_px() < saved_.mean_px() - params_.progress_min_px;
   stalled_pushes_ = progress ? 0 : stalled_pushes_ + 1;
   if (stalled_pushes_ >= params_.stalled_push_limit) {

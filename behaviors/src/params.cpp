@@ -59,6 +59,7 @@ const BehaviorParamInfo kTable[] = {
     COOP_INT(backoff_stuck_count, 1, 100, "backoffs in a row before a jerk"),
     COOP_INT(stalled_push_limit, 1, 100, "pushes without progress before a backoff"),
     COOP_INT(backoff_after_push, 0, 1, "1: back off and re-dock after every push"),
+    COOP_INT(remember_wrong_end, 0, 1, "1: remember a wrong-end ALIGN push"),
     COOP_REAL(go_around_max_range, 0.1, 100.0, "go-around range from the box, marker separations"),
     COOP_REAL(go_around_timeout_s, 0.0, 600.0, "go-around timeout, s"),
     COOP_REAL(go_around_extra_s, 0.0, 60.0, "go-around extra follow time, s"),

@@ -74,6 +74,26 @@ TEST(AlignBox, ContinuesWhenDeltaShrank) {
   EXPECT_NEAR(rig.controller->last_measure().delta_px, 52.1, 0.1);
 }
 
+TEST(AlignBox, RememberedWrongEndLeavesOneTurnToThePeer) {
+  Rig rig;
+  rig.params.remember_wrong_end = 1;
+  start_aligning(rig, kShiftMid);
+  rig.tick();
+  ASSERT_TRUE(pushing(rig));
+  finish_push(rig, kShiftLarge);  // Δ grew: the wrong end
+  ASSERT_TRUE(rig.run_until_state(BehaviorState::kBackoff, 2.0));
+  // Back at the box, tilted the same way: it does not push, it waits for the peer.
+  rig.robot.set_frame(test::red_patch_frame(86, 106));
+  test::set_docked(rig.robot);
+  rig.set_goal_shift(kShiftMid);
+  ASSERT_TRUE(rig.run_until_state(BehaviorState::kAlignBox, 3.0));
+  // Without the memory it would push once the yield hold-off ends, within align_yield_s.
+  EXPECT_FALSE(rig.run_until([&] { return pushing(rig); }, rig.params.align_yield_s + 1.0));
+  EXPECT_EQ(rig.state(), BehaviorState::kAlignBox);
+  // The peer did nothing: the next turn is tried again by trial.
+  ASSERT_TRUE(rig.run_until([&] { return pushing(rig); }, 2 * rig.params.align_yield_s + 2.0));
+}
+
 TEST(AlignBox, AlignedGoesToCooperativePush) {
   Rig rig;
   start_aligning(rig, kShiftMid);

@@ -96,6 +96,8 @@ class Controller {
   void tick_align(double now_s);
   void tick_cooperative(double now_s);
   void cooperative_push_done(double now_s);  ///< after a push: again, READY, or BACKOFF
+  bool memory_says_wrong_end();  ///< remember_wrong_end: leave this ALIGN turn to the peer?
+  void forget_wrong_end();
   void tick_backoff(double now_s);
   void tick_go_around(double now_s);
   void tick_jerk(double now_s);
@@ -160,6 +162,10 @@ class Controller {
   double push_end_s_ = 0.0;
   int backoff_streak_ = 0;
   int stalled_pushes_ = 0;  ///< COOPERATIVE PUSHes in a row that made no progress
+  /// Sign of D1 − D2 when our ALIGN push last made Δ grow (0: nothing remembered), and
+  /// whether we have already left one turn to the peer because of it.
+  int wrong_end_sign_ = 0;
+  bool left_turn_for_memory_ = false;
   double last_red_s_ = 0.0;
   double yield_until_s_ = -1.0;
   int jerk_index_ = 0;

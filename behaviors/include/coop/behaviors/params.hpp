@@ -63,6 +63,10 @@ struct BehaviorParams {
   /// (the thesis's loop: in contact the eye is blind, so the robot backs off to see the box
   /// again); 0: stay docked and push again at once.
   int backoff_after_push = 0;
+  /// 1: remember a wrong-end ALIGN push (the thesis's future work): while the box is tilted
+  /// the same way (sign of D1 − D2) the robot leaves the next ALIGN turn to its peer once,
+  /// then tries again; forgotten after GO AROUND BOX and a COOPERATIVE PUSH. 0: the thesis.
+  int remember_wrong_end = 0;
   double go_around_timeout_s = 60.0;  ///< GO AROUND BOX gives up (→ SEARCH) after this
   double go_around_extra_s =
       3.0;  ///< GO AROUND BOX: keep following this long once on the right side
