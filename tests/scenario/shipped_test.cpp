@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <iostream>
 
 #include "coop/scenario/camera_model.hpp"
 #include "coop/sim/scenario_loader.hpp"
@@ -44,6 +45,42 @@ TEST(ShippedScenarios, WholeFloorInView) {
         EXPECT_LT((*px)[1], s.overhead.intrinsics.height_px - 20.0);
       }
     }
+  }
+}
+
+// Image |D1| − |D2| (marker-to-goal pixel distances) with the box at `theta` (rad), markers on
+// its top face near each end.
+double image_d1_minus_d2(const Scenario& s, double theta) {
+  const double half = s.box.length_m / 2 - s.box.markers.inset_m;
+  const auto px = [&](double x, double y, double z) {
+    return *project_to_image(s.overhead, Vec3{x, y, z});
+  };
+  const auto g = px(s.goal.pose.x, s.goal.pose.y, s.goal.height_m);
+  const auto a = px(s.box.pose.x + half * std::cos(theta), s.box.pose.y + half * std::sin(theta),
+                    s.box.height_m);
+  const auto b = px(s.box.pose.x - half * std::cos(theta), s.box.pose.y - half * std::sin(theta),
+                    s.box.height_m);
+  return std::hypot(a[0] - g[0], a[1] - g[1]) - std::hypot(b[0] - g[0], b[1] - g[1]);
+}
+
+// The robots' only notion of "aligned" is D1 = D2 in the Observer's pixels. With Arena 1's
+// camera that must be (nearly) world alignment at A's and B's starts, or the robots push the
+// box diagonally (docs/calibration.md: a corner camera put A 22° off, the top edge B 31°).
+TEST(ShippedScenarios, ImageAlignmentIsWorldAlignmentAtTheStarts) {
+  for (const char* file : {"scenarios/exp_a.yaml", "scenarios/exp_b.yaml"}) {
+    const Scenario s = load_scenario(file);
+    const double facing = std::atan2(s.goal.pose.y - s.box.pose.y, s.goal.pose.x - s.box.pose.x) -
+                          kPi / 2;                // the box axis whose normal points at the goal
+    double lo = facing - 1.0, hi = facing + 1.0;  // D1 − D2 changes sign once in between
+    const bool lo_positive = image_d1_minus_d2(s, lo) > 0;
+    ASSERT_NE(lo_positive, image_d1_minus_d2(s, hi) > 0) << file;
+    for (int i = 0; i < 50; ++i) {
+      const double mid = 0.5 * (lo + hi);
+      (image_d1_minus_d2(s, mid) > 0) == lo_positive ? lo = mid : hi = mid;
+    }
+    const double bias_deg = (0.5 * (lo + hi) - facing) * 180.0 / kPi;
+    std::cout << file << ": D1 = D2 " << bias_deg << " deg from world alignment\n";
+    EXPECT_LT(std::abs(bias_deg), 5.0) << file;
   }
 }
 
