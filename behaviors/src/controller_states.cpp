@@ -82,16 +82,12 @@ void Controller::tick_ready(double now_s) {
 
 void Controller::tick_align(double now_s) {
   switch (phase_) {
-    case Phase::kMain:  // decide whose turn it is
-      if (any_peer(Status::kActive) || now_s < yield_until_s_) {
-        status_ = Status::kInactive;
-        save_ir_baseline();
-        phase_ = Phase::kWait;
-        return;
-      }
-      if (box_.valid && memory_says_wrong_end()) {
-        status_ = Status::kInactive;
+    case Phase::kMain: {  // decide whose turn it is
+      const bool held = any_peer(Status::kActive) || now_s < yield_until_s_;
+      if (!held && box_.valid && memory_says_wrong_end())
         yield_until_s_ = now_s + params_.align_yield_s;
+      if (held || now_s < yield_until_s_) {
+        status_ = Status::kInactive;
         save_ir_baseline();
         phase_ = Phase::kWait;
         return;
@@ -108,6 +104,7 @@ void Controller::tick_align(double now_s) {
       phase_ = Phase::kPush;
       phase_deadline_s_ = now_s + params_.align_push_s;
       return;
+    }
     case Phase::kPush:
       if (lower_id_peer_active()) {
         // Both went ACTIVE in the same instant: the lower robot id keeps the turn.
@@ -233,10 +230,11 @@ void Controller::cooperative_push_done(double now_s) {
     // Pushing gets nowhere: back off to see the box again (the side test follows).
     stalled_pushes_ = 0;
     enter(BehaviorState::kBackoff, "pushes made no progress", now_s);
-  } else if (box_.delta_px <= params_.d1d2_threshold_px && progress &&
-             params_.backoff_after_push != 0) {
-    enter(BehaviorState::kBackoff, "push done: back off to see the box", now_s);
   } else if (box_.delta_px <= params_.d1d2_threshold_px && progress) {
+    if (params_.backoff_after_push != 0) {
+      enter(BehaviorState::kBackoff, "push done: back off to see the box", now_s);
+      return;
+    }
     // Still aligned and closer: wait for the peer again and push again.
     status_ = Status::kWaiting;
     phase_ = Phase::kWait;

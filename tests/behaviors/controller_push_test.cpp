@@ -31,6 +31,14 @@ void start_aligning(Rig& rig, double shift_px) {
   ASSERT_TRUE(rig.run_until_state(BehaviorState::kAlignBox, 0.5));
 }
 
+// Shows the Observer the box `px` pixels nearer the goal (above it), still aligned.
+void box_came_nearer(Rig& rig, double px) {
+  ObserverPoints p = rig.robot.observer();
+  p.marker_a.y_px -= px;
+  p.marker_b.y_px -= px;
+  rig.robot.set_observer(p);
+}
+
 // Runs an ALIGN push to its end, then shows the Observer the box with a new goal shift.
 void finish_push(Rig& rig, double new_shift_px) {
   rig.run_until([&] { return !pushing(rig); }, rig.params.align_push_s + 1.0);
@@ -231,11 +239,7 @@ TEST(CooperativePush, ProgressPushesAgainElseReadyToPush) {
   rig.robot.set_peer(2, Status::kWaiting, 0.0);
   start_cooperating(rig);
   measure_push_s(rig);
-  // The box came 50 px nearer the goal and stayed aligned.
-  ObserverPoints p = rig.robot.observer();
-  p.marker_a.y_px -= 50;
-  p.marker_b.y_px -= 50;
-  rig.robot.set_observer(p);
+  box_came_nearer(rig, 50);
   ASSERT_TRUE(rig.run_until([&] { return pushing(rig); }, 2.0));
   EXPECT_EQ(rig.state(), BehaviorState::kCooperativePush);
   measure_push_s(rig);
@@ -250,10 +254,7 @@ TEST(CooperativePush, BackoffAfterPushRedocksAfterProgress) {
   rig.robot.set_peer(2, Status::kWaiting, 0.0);
   start_cooperating(rig);
   measure_push_s(rig);
-  ObserverPoints p = rig.robot.observer();
-  p.marker_a.y_px -= 50;  // the box came 50 px nearer the goal, still aligned
-  p.marker_b.y_px -= 50;
-  rig.robot.set_observer(p);
+  box_came_nearer(rig, 50);
   ASSERT_TRUE(rig.run_until_state(BehaviorState::kBackoff, 2.0));
   EXPECT_EQ(rig.last_transition().stimulus, "push done: back off to see the box");
 }
