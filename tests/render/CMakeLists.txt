@@ -2,7 +2,7 @@ if(COOP_ROBOT_ONLY)
   return()
 endif()
 coop_add_test(render_tests
-  SOURCES accuracy_test.cpp eye_test.cpp overhead_test.cpp products_test.cpp
+  SOURCES accuracy_test.cpp eye_test.cpp incremental_test.cpp overhead_test.cpp products_test.cpp
   LIBS coop::render coop::world)
 # The shipped scenario files, through the scenario loader.
 coop_add_test(render_scenario_tests SOURCES scenario_files_test.cpp LIBS coop::render coop::scenario)

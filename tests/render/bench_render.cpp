@@ -1,5 +1,6 @@
 // Render costs: the overhead camera's GL render + readback, the full Observer frame (lens remap,
-// noise), a robot's eye, context creation, and process start-up. Medians with
+// noise), a moving push sequence drawn incrementally and whole, a robot's eye, context creation,
+// and process start-up. Medians with
 // --benchmark_repetitions=N --benchmark_report_aggregates_only=true.
 #include <benchmark/benchmark.h>
 
@@ -60,9 +61,11 @@ void BM_OverheadFrameNoLens(benchmark::State& state) {
   SceneRenderer r(shared_context(), sc);
   const WorldSnapshot s = snapshot_of(sc);
   cv::Mat out;
-  for (int i = 0; i < 3; ++i) r.render_overhead(s, out);
+  OverheadOptions whole;  // the whole frame every time (nothing moves here)
+  whole.incremental = false;
+  for (int i = 0; i < 3; ++i) r.render_overhead(s, out, whole);
   for (auto _ : state) {
-    r.render_overhead(s, out);
+    r.render_overhead(s, out, whole);
     benchmark::DoNotOptimize(out.data);
   }
 }
@@ -73,15 +76,59 @@ void BM_OverheadFrameFull(benchmark::State& state) {
   SceneRenderer r(shared_context(), sc);
   const WorldSnapshot s = snapshot_of(sc);
   cv::Mat out;
-  for (int i = 0; i < 3; ++i) r.render_overhead(s, out);
+  OverheadOptions whole;  // the whole frame every time (nothing moves here)
+  whole.incremental = false;
+  for (int i = 0; i < 3; ++i) r.render_overhead(s, out, whole);
   for (auto _ : state) {
-    r.render_overhead(s, out);
+    r.render_overhead(s, out, whole);
     benchmark::DoNotOptimize(out.data);
   }
   state.counters["pinhole_w"] = r.overhead_pinhole_view().size.width;
   state.counters["pinhole_h"] = r.overhead_pinhole_view().size.height;
 }
 BENCHMARK(BM_OverheadFrameFull)->Unit(benchmark::kMillisecond);
+
+// An Exp A-like push at the Observer's 2 Hz: per frame the box moves 2.25 cm (0.045 m/s), the
+// robots behind it too, turning a little; arg 1: spread, robot 1 searching far from the box.
+// Second arg: incremental (1) or whole (0) frames. Lab lens and noise, as in a trial.
+WorldSnapshot pushing(const Scenario& sc, int frame, bool spread) {
+  const int k = frame % 200 < 100 ? frame % 200 : 200 - frame % 200;  // there and back
+  WorldSnapshot s = snapshot_of(sc);
+  const double y = 0.6 + 0.0225 * k;
+  s.box.pose = Pose2{1.829 + 0.004 * k, y, 0.002 * k};
+  s.robots[0].pose = Pose2{1.549 + 0.004 * k, y - 0.13, deg(90)};
+  s.robots[1].pose = Pose2{2.109 + 0.004 * k, y - 0.13, deg(90 + k)};
+  if (spread) s.robots[1].pose = Pose2{3.2 - 0.02 * k, 2.8 - 0.01 * k, deg(3 * k)};
+  return s;
+}
+
+void BM_OverheadPushSequence(benchmark::State& state) {
+  const Scenario sc = arena1();
+  SceneRenderer r(shared_context(), sc);
+  OverheadOptions opt;
+  opt.incremental = state.range(1) != 0;
+  const bool spread = state.range(0) != 0;
+  cv::Mat out;
+  int frame = 0;
+  for (int i = 0; i < 3; ++i) r.render_overhead(pushing(sc, frame++, spread), out, opt);
+  const OverheadRedraw before = r.overhead_redraw();
+  for (auto _ : state) {
+    r.render_overhead(pushing(sc, frame++, spread), out, opt);
+    benchmark::DoNotOptimize(out.data);
+  }
+  const OverheadRedraw& after = r.overhead_redraw();
+  const double frames = static_cast<double>(after.frames - before.frames);
+  state.counters["redrawn_share"] =
+      (after.pinhole_px - before.pinhole_px) / frames / r.overhead_pinhole_view().size.area();
+  state.counters["whole_frames"] = static_cast<double>(after.whole_frames - before.whole_frames);
+}
+BENCHMARK(BM_OverheadPushSequence)
+    ->ArgNames({"spread", "incremental"})
+    ->Args({0, 0})
+    ->Args({0, 1})
+    ->Args({1, 0})
+    ->Args({1, 1})
+    ->Unit(benchmark::kMillisecond);
 
 void BM_Eye192x144(benchmark::State& state) {
   const Scenario sc = arena1();
@@ -104,11 +151,13 @@ void BM_TwoEyesAndOverhead(benchmark::State& state) {
   s.robots[1].pose = Pose2{2.2, 0.3, deg(90)};
   ImageRgb img;
   cv::Mat out;
-  for (int i = 0; i < 3; ++i) r.render_overhead(s, out);
+  OverheadOptions whole;  // a static snapshot would make the incremental frame nearly free
+  whole.incremental = false;
+  for (int i = 0; i < 3; ++i) r.render_overhead(s, out, whole);
   for (auto _ : state) {
     r.render_eye(s, 0, img);
     r.render_eye(s, 1, img);
-    r.render_overhead(s, out);
+    r.render_overhead(s, out, whole);
     benchmark::DoNotOptimize(out.data);
   }
 }

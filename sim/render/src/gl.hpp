@@ -52,6 +52,9 @@ class RenderTarget {
   void bind() const;
   /// RGBA8, rows in the order drawn (the renderer flips y in its projection so row 0 is the top).
   void read_rgba(std::uint8_t* out) const;
+  /// Only the pixels x..x+w−1 of rows y..y+h−1, written into a whole image of `image_width_px`
+  /// RGBA8 pixels per row (rows as read_rgba).
+  void read_rgba_rect(int x, int y, int w, int h, std::uint8_t* image, int image_width_px) const;
   int width() const { return w_; }
   int height() const { return h_; }
 

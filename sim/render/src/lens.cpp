@@ -1,7 +1,9 @@
 #include "lens.hpp"
 
 #include <algorithm>
+#include <climits>
 #include <cmath>
+#include <cstdint>
 #include <stdexcept>
 
 #include <opencv2/imgproc.hpp>
@@ -111,10 +113,56 @@ LensWarp::LensWarp(const CameraModel& camera)
   ux += sx;
   uy += sy;
   cv::convertMaps(ux, uy, map1_, map2_, CV_16SC2);
+  build_tile_taps();
+}
+
+void LensWarp::build_tile_taps() {
+  const int w = map1_.cols, h = map1_.rows;
+  tiles_x_ = (w + kTile - 1) / kTile;
+  tiles_y_ = (h + kTile - 1) / kTile;
+  tile_taps_.assign(static_cast<std::size_t>(tiles_x_) * tiles_y_,
+                    TapBounds{INT32_MAX, INT32_MAX, INT32_MIN, INT32_MIN});
+  for (int v = 0; v < h; ++v) {
+    const auto* xy = map1_.ptr<cv::Vec2s>(v);
+    TapBounds* row = &tile_taps_[static_cast<std::size_t>(v / kTile) * tiles_x_];
+    for (int u = 0; u < w; ++u) {
+      // A bilinear tap pair starts at the integer part; BORDER_REPLICATE clamps into the image.
+      TapBounds& t = row[u / kTile];
+      const int x = xy[u][0], y = xy[u][1];
+      t.x0 = std::min(t.x0, std::clamp(x, 0, size_.width - 1));
+      t.y0 = std::min(t.y0, std::clamp(y, 0, size_.height - 1));
+      t.x1 = std::max(t.x1, std::clamp(x + 1, 0, size_.width - 1));
+      t.y1 = std::max(t.y1, std::clamp(y + 1, 0, size_.height - 1));
+    }
+  }
 }
 
 void LensWarp::apply(const cv::Mat& src, cv::Mat& dst) const {
   cv::remap(src, dst, map1_, map2_, cv::INTER_LINEAR, cv::BORDER_REPLICATE);
+}
+
+void LensWarp::apply(const cv::Mat& src, cv::Mat& dst, const cv::Rect& frame_rect) const {
+  cv::Mat part = dst(frame_rect);  // remap writes in place: same size and type
+  cv::remap(src, part, map1_(frame_rect), map2_(frame_rect), cv::INTER_LINEAR,
+            cv::BORDER_REPLICATE);
+}
+
+cv::Rect LensWarp::affected(const cv::Rect& r) const {
+  const int rx1 = r.x + r.width - 1, ry1 = r.y + r.height - 1;
+  int x0 = INT32_MAX, y0 = INT32_MAX, x1 = INT32_MIN, y1 = INT32_MIN;
+  for (int j = 0; j < tiles_y_; ++j) {
+    for (int i = 0; i < tiles_x_; ++i) {
+      const TapBounds& t = tile_taps_[static_cast<std::size_t>(j) * tiles_x_ + i];
+      if (t.x1 < r.x || t.x0 > rx1 || t.y1 < r.y || t.y0 > ry1) continue;
+      x0 = std::min(x0, i);
+      y0 = std::min(y0, j);
+      x1 = std::max(x1, i);
+      y1 = std::max(y1, j);
+    }
+  }
+  if (x0 > x1) return cv::Rect();
+  const cv::Rect tiles(x0 * kTile, y0 * kTile, (x1 - x0 + 1) * kTile, (y1 - y0 + 1) * kTile);
+  return tiles & cv::Rect(0, 0, map1_.cols, map1_.rows);
 }
 
 SensorNoise::SensorNoise(cv::Size frame, double sd, std::uint64_t seed) : rng_(seed) {
@@ -126,11 +174,22 @@ SensorNoise::SensorNoise(cv::Size frame, double sd, std::uint64_t seed) : rng_(s
   negated.convertTo(minus_, CV_8UC3);
 }
 
-void SensorNoise::apply(cv::Mat& bgr) {
+cv::Rect SensorNoise::next_window(cv::Size frame) {
   std::uniform_int_distribution<int> offset(0, kMargin);
-  const cv::Rect roi(offset(rng_), offset(rng_), bgr.cols, bgr.rows);
+  // The two draws are unsequenced (as since the first version): kept so the frames stay the same.
+  return cv::Rect(offset(rng_), offset(rng_), frame.width, frame.height);
+}
+
+void SensorNoise::apply(cv::Mat& bgr) {
+  const cv::Rect roi = next_window(bgr.size());
   cv::add(bgr, plus_(roi), bgr);
   cv::subtract(bgr, minus_(roi), bgr);
+}
+
+void SensorNoise::apply(const cv::Mat& src, cv::Mat& dst) {
+  const cv::Rect roi = next_window(src.size());
+  cv::add(src, plus_(roi), dst);
+  cv::subtract(dst, minus_(roi), dst);
 }
 
 }  // namespace coop::sim::render

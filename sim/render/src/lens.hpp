@@ -4,6 +4,7 @@
 
 #include <cstdint>
 #include <random>
+#include <vector>
 
 #include <opencv2/core.hpp>
 
@@ -22,12 +23,26 @@ class LensWarp {
   cv::Size pinhole_size() const { return size_; }
   /// src: pinhole_size(), any type remap accepts; dst: the camera's frame size.
   void apply(const cv::Mat& src, cv::Mat& dst) const;
+  /// The same for the frame pixels in `frame_rect` only (dst already frame-sized, src whole):
+  /// the same pixels as the whole remap there, since each depends only on its own map entry.
+  void apply(const cv::Mat& src, cv::Mat& dst, const cv::Rect& frame_rect) const;
+  /// A frame rectangle holding every frame pixel whose bilinear taps (border-replicated) touch
+  /// `pinhole_rect`: outside it, a change inside `pinhole_rect` cannot show. Not for identity().
+  cv::Rect affected(const cv::Rect& pinhole_rect) const;
 
  private:
+  void build_tile_taps();
   bool identity_ = true;
   cv::Matx33d K_;
   cv::Size size_;
   cv::Mat map1_, map2_;  // CV_16SC2 + CV_16UC1
+  // Per kTile × kTile block of the frame, the pinhole pixels its taps read (inclusive bounds).
+  static constexpr int kTile = 16;
+  struct TapBounds {
+    int x0, y0, x1, y1;
+  };
+  int tiles_x_ = 0, tiles_y_ = 0;
+  std::vector<TapBounds> tile_taps_;
 };
 
 /// Inverts OpenCV's distortion: distorted normalised (xd, yd) → undistorted (x, y), by Newton's
@@ -45,8 +60,11 @@ class SensorNoise {
   bool active() const { return !plus_.empty(); }
   /// Adds noise to a BGR 8UC3 frame of the size given at construction, saturating.
   void apply(cv::Mat& bgr);
+  /// The same into dst (src untouched): the same bytes as copying src to dst and apply(dst).
+  void apply(const cv::Mat& src, cv::Mat& dst);
 
  private:
+  cv::Rect next_window(cv::Size frame);  // this frame's window into the noise field
   static constexpr int kMargin = 64;
   cv::Mat plus_, minus_;  // the positive and negative parts, 8UC3
   std::mt19937_64 rng_;

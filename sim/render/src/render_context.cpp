@@ -1,3 +1,4 @@
+#include <cstddef>
 #include <cstdlib>
 #include <stdexcept>
 #include <string>
@@ -244,6 +245,15 @@ void RenderTarget::bind() const {
 void RenderTarget::read_rgba(std::uint8_t* out) const {
   glBindFramebuffer(GL_READ_FRAMEBUFFER, fbo_);
   glReadPixels(0, 0, w_, h_, GL_RGBA, GL_UNSIGNED_BYTE, out);
+}
+
+void RenderTarget::read_rgba_rect(int x, int y, int w, int h, std::uint8_t* image,
+                                  int image_width_px) const {
+  glBindFramebuffer(GL_READ_FRAMEBUFFER, fbo_);
+  glPixelStorei(GL_PACK_ROW_LENGTH, image_width_px);
+  const std::size_t first = 4 * (static_cast<std::size_t>(y) * image_width_px + x);
+  glReadPixels(x, y, w, h, GL_RGBA, GL_UNSIGNED_BYTE, image + first);
+  glPixelStorei(GL_PACK_ROW_LENGTH, 0);
 }
 
 }  // namespace coop::sim::render

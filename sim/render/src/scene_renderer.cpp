@@ -11,6 +11,7 @@
 #include "coop/sim/geometry.hpp"
 #include "gl.hpp"
 #include "lens.hpp"
+#include "overhead_region.hpp"
 #include "scene_meshes.hpp"
 
 namespace coop::sim::render {
@@ -61,6 +62,18 @@ Light make_light() {
                static_cast<float>((1.0 - ambient) / (lz / n))};
 }
 
+// Padding of a moving object's screen rectangle, pixels: covers float rounding in GL's transform
+// (the rectangles come from double-precision corners of the object's bounding box).
+constexpr int kRegionPadPx = 2;
+// A separate scissored pass re-runs every vertex of the scene: about this many pixels' worth.
+constexpr double kPassCostPx = 40000.0;
+// Above this share of the pinhole view a whole frame is as cheap as the regions.
+constexpr double kMaxRegionShare = 0.5;
+
+bool same_pose(const Pose2& a, const Pose2& b) {
+  return a.x == b.x && a.y == b.y && a.theta == b.theta;
+}
+
 }  // namespace
 
 struct SceneRenderer::Impl {
@@ -77,12 +90,25 @@ struct SceneRenderer::Impl {
   std::vector<Checkerboard> boards;
   std::vector<FloorPatch> patches;
   Mesh solids, decals, box, box_patches, goal;
+  Bounds3 box_bounds, robot_bounds;   // object frames, for the moving objects' screen rectangles
+  std::uint64_t statics_version = 0;  // bumped whenever a mesh that stands still changes
   struct RobotMesh {
     Rgb8 led{0, 0, 0};
     Mesh mesh;
   };
   std::vector<RobotMesh> robots;  // per snapshot index, rebuilt when its LED colour changes
-  cv::Mat rgba, warped;
+  // The overhead camera's last pinhole view (RGBA), its lens warp (RGBA) and the noise-free frame
+  // (BGR). A frame redraws only the regions the box and robots left or entered; `kept` says
+  // which frame the images hold, and they are reused only when what stands still is the same.
+  cv::Mat rgba, warped, bgr;
+  struct Kept {
+    bool valid = false;
+    bool draw_box = false, draw_robots = false, lens = false;
+    std::uint64_t statics = 0;
+    Pose2 goal;
+    std::vector<cv::Rect> moving;  // the box's and robots' pinhole rectangles in that frame
+  } kept;
+  OverheadRedraw redraw;
   Light light = make_light();
 
   Impl(RenderContext& context, const Scenario& sc, std::uint64_t seed)
@@ -92,8 +118,12 @@ struct SceneRenderer::Impl {
         noise_seed(seed) {
     gl.make_current();
     solids = Mesh(build_static_solids(sc).vertices());
-    box = Mesh(build_box(sc.box).vertices());
-    box_patches = Mesh(build_box_patches(sc.box).vertices());
+    const MeshBuilder box_solid = build_box(sc.box), box_marks = build_box_patches(sc.box);
+    box = Mesh(box_solid.vertices());
+    box_patches = Mesh(box_marks.vertices());
+    box_bounds.add(box_solid.vertices());
+    box_bounds.add(box_marks.vertices());
+    robot_bounds.add(build_robot(sc.robot_model, Rgb8{0, 0, 0}).vertices());
     goal = Mesh(build_goal(sc.goal).vertices());
     rebuild_decals();
   }
@@ -113,6 +143,7 @@ struct SceneRenderer::Impl {
   void rebuild_decals() {
     gl.make_current();
     decals = Mesh(build_floor_decals(scenario, boards, patches).vertices());
+    ++statics_version;
   }
 
   void set_model(const cv::Matx44d& view_proj, const cv::Matx44d& model) {
@@ -178,18 +209,134 @@ struct SceneRenderer::Impl {
     glBindVertexArray(0);
   }
 
-  const cv::Mat& render_pinhole(const WorldSnapshot& snap, const OverheadOptions& opt) {
+  cv::Matx44d overhead_view_proj() {
+    const cv::Size size = lens().pinhole_size();
+    return projection(lens().pinhole_K(), size.width, size.height, overhead.near_m,
+                      overhead.far_m) *
+           view(overhead);
+  }
+
+  // Draws the pinhole view into the overhead target and reads it back into `rgba`: all of it
+  // (whole), or only `rects` (scissored; the rest of `rgba` is kept).
+  void draw_pinhole(const cv::Matx44d& vp, const WorldSnapshot& snap, const OverheadOptions& opt,
+                    const std::vector<cv::Rect>& rects, bool whole) {
     const cv::Size size = lens().pinhole_size();
     gl.make_current();
     if (overhead_target.width() == 0) overhead_target = RenderTarget(size.width, size.height);
     overhead_target.bind();
-    const cv::Matx44d vp =
-        projection(lens().pinhole_K(), size.width, size.height, overhead.near_m, overhead.far_m) *
-        view(overhead);
-    draw(vp, snap, opt.draw_box, opt.draw_robots);
     rgba.create(size, CV_8UC4);
-    overhead_target.read_rgba(rgba.data);
+    if (whole) {
+      draw(vp, snap, opt.draw_box, opt.draw_robots);
+      overhead_target.read_rgba(rgba.data);
+      return;
+    }
+    // GL's window rows are the image's rows (the projection does not flip y).
+    glEnable(GL_SCISSOR_TEST);
+    for (const cv::Rect& r : rects) {
+      glScissor(r.x, r.y, r.width, r.height);
+      draw(vp, snap, opt.draw_box, opt.draw_robots);
+      overhead_target.read_rgba_rect(r.x, r.y, r.width, r.height, rgba.data, size.width);
+    }
+    glDisable(GL_SCISSOR_TEST);  // the eyes draw and clear their whole targets
+  }
+
+  const cv::Mat& render_pinhole(const WorldSnapshot& snap, const OverheadOptions& opt) {
+    draw_pinhole(overhead_view_proj(), snap, opt, {}, true);
+    kept.valid = false;  // rgba no longer matches warped and bgr
     return rgba;
+  }
+
+  std::vector<cv::Rect> moving_rects(const cv::Matx44d& vp, const WorldSnapshot& snap,
+                                     const OverheadOptions& opt) {
+    const cv::Size size = lens().pinhole_size();
+    std::vector<cv::Rect> out;
+    if (opt.draw_box)
+      out.push_back(screen_rect(vp, pose_matrix(snap.box.pose), box_bounds, overhead.near_m, size,
+                                kRegionPadPx));
+    if (opt.draw_robots)
+      for (const RobotSnapshot& r : snap.robots)
+        out.push_back(screen_rect(vp, pose_matrix(r.pose), robot_bounds, overhead.near_m, size,
+                                  kRegionPadPx));
+    return out;
+  }
+
+  // rgba (changed in `rects`, or whole) → bgr, the noise-free frame.
+  void finish_frame(const std::vector<cv::Rect>& rects, bool whole, bool lens_on) {
+    const LensWarp& lw = lens();
+    if (lens_on && !lw.identity()) {
+      if (whole) {
+        lw.apply(rgba, warped);
+        cv::cvtColor(warped, bgr, cv::COLOR_RGBA2BGR);
+        return;
+      }
+      // Only the frame pixels whose bilinear taps read a changed pinhole pixel.
+      for (const cv::Rect& r : rects) {
+        const cv::Rect o = lw.affected(r);
+        if (o.empty()) continue;
+        lw.apply(rgba, warped, o);
+        cv::Mat dst = bgr(o);
+        cv::cvtColor(warped(o), dst, cv::COLOR_RGBA2BGR);
+      }
+    } else if (lw.identity()) {
+      if (whole) {
+        cv::cvtColor(rgba, bgr, cv::COLOR_RGBA2BGR);
+        return;
+      }
+      for (const cv::Rect& r : rects) {
+        cv::Mat dst = bgr(r);
+        cv::cvtColor(rgba(r), dst, cv::COLOR_RGBA2BGR);
+      }
+    } else {
+      // No lens asked for on a distorted camera: the central frame-sized crop of the pinhole
+      // view.
+      const cv::Matx33d& K = lw.pinhole_K();
+      const cv::Point corner(static_cast<int>(std::lround(K(0, 2) - overhead.K(0, 2))),
+                             static_cast<int>(std::lround(K(1, 2) - overhead.K(1, 2))));
+      const cv::Rect roi = cv::Rect(corner, cv::Size(overhead.width_px, overhead.height_px)) &
+                           cv::Rect(0, 0, rgba.cols, rgba.rows);
+      if (whole) {
+        bgr.create(overhead.height_px, overhead.width_px, CV_8UC3);
+        bgr.setTo(cv::Scalar::all(0));
+        cv::Mat dst = bgr(roi - corner);
+        cv::cvtColor(rgba(roi), dst, cv::COLOR_RGBA2BGR);
+        return;
+      }
+      for (const cv::Rect& r : rects) {
+        const cv::Rect part = r & roi;
+        if (part.empty()) continue;
+        cv::Mat dst = bgr(part - corner);
+        cv::cvtColor(rgba(part), dst, cv::COLOR_RGBA2BGR);
+      }
+    }
+  }
+
+  // Brings rgba and bgr to this snapshot: the regions where the box and robots were in the kept
+  // frame or are now, or the whole view when anything else changed.
+  void update_overhead(const WorldSnapshot& snap, const OverheadOptions& opt) {
+    const cv::Matx44d vp = overhead_view_proj();
+    std::vector<cv::Rect> moving = moving_rects(vp, snap, opt);
+    bool whole = !(opt.incremental && kept.valid && kept.draw_box == opt.draw_box &&
+                   kept.draw_robots == opt.draw_robots && kept.lens == opt.lens &&
+                   kept.statics == statics_version && same_pose(kept.goal, snap.goal));
+    std::vector<cv::Rect> dirty;
+    if (!whole) {
+      dirty = kept.moving;
+      dirty.insert(dirty.end(), moving.begin(), moving.end());
+      dirty = merge_rects(std::move(dirty), kPassCostPx);
+      whole = total_area(dirty) > kMaxRegionShare * lens().pinhole_size().area();
+    }
+    draw_pinhole(vp, snap, opt, dirty, whole);
+    finish_frame(dirty, whole, opt.lens);
+    ++redraw.frames;
+    redraw.whole_frames += whole ? 1 : 0;
+    redraw.pinhole_px += whole ? lens().pinhole_size().area() : total_area(dirty);
+    kept.valid = true;
+    kept.draw_box = opt.draw_box;
+    kept.draw_robots = opt.draw_robots;
+    kept.lens = opt.lens;
+    kept.statics = statics_version;
+    kept.goal = snap.goal;
+    kept.moving = std::move(moving);
   }
 
   RenderTarget& eye_target(int i) {
@@ -236,6 +383,10 @@ PinholeView SceneRenderer::overhead_pinhole_view() const {
   return PinholeView{impl_->lens().pinhole_K(), impl_->lens().pinhole_size()};
 }
 
+const OverheadRedraw& SceneRenderer::overhead_redraw() const {
+  return impl_->redraw;
+}
+
 const Scenario& SceneRenderer::scenario() const {
   return impl_->scenario;
 }
@@ -248,29 +399,16 @@ const cv::Mat& SceneRenderer::render_overhead_rgba(const WorldSnapshot& snapshot
 void SceneRenderer::render_overhead(const WorldSnapshot& snapshot, cv::Mat& out,
                                     const OverheadOptions& options) {
   Impl& m = *impl_;
-  const cv::Mat& rgba = m.render_pinhole(snapshot, options);
-  const LensWarp& lens = m.lens();
-  if (options.lens && !lens.identity()) {
-    lens.apply(rgba, m.warped);
-    cv::cvtColor(m.warped, out, cv::COLOR_RGBA2BGR);
-  } else if (lens.identity()) {
-    cv::cvtColor(rgba, out, cv::COLOR_RGBA2BGR);
-  } else {
-    // No lens asked for on a distorted camera: the central frame-sized crop of the pinhole view.
-    const cv::Matx33d& K = lens.pinhole_K();
-    const int x0 = static_cast<int>(std::lround(K(0, 2) - m.overhead.K(0, 2)));
-    const int y0 = static_cast<int>(std::lround(K(1, 2) - m.overhead.K(1, 2)));
-    const cv::Rect roi = cv::Rect(x0, y0, m.overhead.width_px, m.overhead.height_px) &
-                         cv::Rect(0, 0, rgba.cols, rgba.rows);
-    out.create(m.overhead.height_px, m.overhead.width_px, CV_8UC3);
-    out.setTo(cv::Scalar::all(0));
-    cv::Mat dst = out(cv::Rect(roi.x - x0, roi.y - y0, roi.width, roi.height));
-    cv::cvtColor(rgba(roi), dst, cv::COLOR_RGBA2BGR);
-  }
-  if (options.noise) {
-    if (m.scenario.overhead.blur_sigma_px > 0.0)
-      cv::GaussianBlur(out, out, cv::Size(0, 0), m.scenario.overhead.blur_sigma_px);
+  m.update_overhead(snapshot, options);
+  // The noise changes every frame: applied to a copy, never to the kept frame.
+  if (options.noise && m.scenario.overhead.blur_sigma_px > 0.0) {
+    m.bgr.copyTo(out);
+    cv::GaussianBlur(out, out, cv::Size(0, 0), m.scenario.overhead.blur_sigma_px);
     if (m.noise().active()) m.noise().apply(out);
+  } else if (options.noise && m.noise().active()) {
+    m.noise().apply(m.bgr, out);
+  } else {
+    m.bgr.copyTo(out);
   }
 }
 

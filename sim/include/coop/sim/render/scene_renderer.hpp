@@ -41,6 +41,16 @@ struct OverheadOptions {
   bool draw_robots = true;
   bool lens = true;   ///< apply the lens distortion (when the camera has any)
   bool noise = true;  ///< sensor noise and blur as configured
+  /// Redraw only where the box and robots were or are (the rest is kept from the previous
+  /// frame); false redraws the whole frame. The frames are the same bytes either way.
+  bool incremental = true;
+};
+
+/// How much of the overhead frames render_overhead redrew (for benchmarks and tests).
+struct OverheadRedraw {
+  long frames = 0;        ///< render_overhead calls
+  long whole_frames = 0;  ///< of which redrawn whole (first frame, something static changed, ...)
+  double pinhole_px = 0;  ///< pinhole-view pixels drawn and read back, summed over the frames
 };
 
 /// The lens-free image of the camera that the distorted frame is resampled from.
@@ -76,6 +86,8 @@ class SceneRenderer {
   /// overhead_pinhole_view().size, valid until the next call. (Benchmarks; lens-free tests.)
   const cv::Mat& render_overhead_rgba(const WorldSnapshot& snapshot,
                                       const OverheadOptions& options = {});
+  /// Counts since construction.
+  const OverheadRedraw& overhead_redraw() const;
 
   /// The eye of snapshot.robots[robot_index] (the robot's own body is behind the lens).
   CameraModel eye_model(const WorldSnapshot& snapshot, int robot_index) const;
