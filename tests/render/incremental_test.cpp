@@ -139,6 +139,8 @@ TEST(IncrementalOverhead, SameBytesAsWholeFramesLabLens) {
 TEST(IncrementalOverhead, SameBytesAsWholeFramesPinholeCamera) {
   Scenario sc = arena1();
   sc.overhead.intrinsics.distortion = Distortion{};
+  sc.overhead.intrinsics.width_px = 1279;  // rows of 3837 bytes: not a whole number of vectors
+  sc.overhead.intrinsics.height_px = 719;
   expect_identical_sequence(sc, true);
 }
 

@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <stdexcept>
 
+#include <opencv2/core/hal/intrin.hpp>
 #include <opencv2/imgproc.hpp>
 
 namespace coop::sim::render {
@@ -188,8 +189,25 @@ void SensorNoise::apply(cv::Mat& bgr) {
 
 void SensorNoise::apply(const cv::Mat& src, cv::Mat& dst) {
   const cv::Rect roi = next_window(src.size());
-  cv::add(src, plus_(roi), dst);
-  cv::subtract(dst, minus_(roi), dst);
+  dst.create(src.size(), src.type());
+  // One pass of saturating add then saturating subtract: the bytes of cv::add then
+  // cv::subtract, with a third less memory traffic.
+  const int n = src.cols * src.channels();
+  for (int y = 0; y < src.rows; ++y) {
+    const std::uint8_t* s = src.ptr<std::uint8_t>(y);
+    const std::uint8_t* p = plus_.ptr<std::uint8_t>(roi.y + y) + 3 * roi.x;
+    const std::uint8_t* m = minus_.ptr<std::uint8_t>(roi.y + y) + 3 * roi.x;
+    std::uint8_t* d = dst.ptr<std::uint8_t>(y);
+    int i = 0;
+#if CV_SIMD
+    for (; i + cv::v_uint8::nlanes <= n; i += cv::v_uint8::nlanes)
+      cv::v_store(d + i, (cv::vx_load(s + i) + cv::vx_load(p + i)) - cv::vx_load(m + i));
+#endif
+    for (; i < n; ++i) {
+      const int v = std::min(255, s[i] + p[i]) - m[i];
+      d[i] = static_cast<std::uint8_t>(std::max(0, v));
+    }
+  }
 }
 
 }  // namespace coop::sim::render

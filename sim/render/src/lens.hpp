@@ -60,7 +60,8 @@ class SensorNoise {
   bool active() const { return !plus_.empty(); }
   /// Adds noise to a BGR 8UC3 frame of the size given at construction, saturating.
   void apply(cv::Mat& bgr);
-  /// The same into dst (src untouched): the same bytes as copying src to dst and apply(dst).
+  /// The same into dst (src untouched, BGR 8UC3; dst must not be src): the same bytes as
+  /// copying src to dst and apply(dst).
   void apply(const cv::Mat& src, cv::Mat& dst);
 
  private:

@@ -405,8 +405,11 @@ void SceneRenderer::render_overhead(const WorldSnapshot& snapshot, cv::Mat& out,
     m.bgr.copyTo(out);
     cv::GaussianBlur(out, out, cv::Size(0, 0), m.scenario.overhead.blur_sigma_px);
     if (m.noise().active()) m.noise().apply(out);
+  } else if (options.noise && m.noise().active() && options.incremental) {
+    m.noise().apply(m.bgr, out);  // one pass; the bytes of the two below (incremental_test)
   } else if (options.noise && m.noise().active()) {
-    m.noise().apply(m.bgr, out);
+    m.bgr.copyTo(out);
+    m.noise().apply(out);
   } else {
     m.bgr.copyTo(out);
   }
