@@ -325,6 +325,7 @@ struct SceneRenderer::Impl {
       dirty = merge_rects(std::move(dirty), kPassCostPx);
       whole = total_area(dirty) > kMaxRegionShare * lens().pinhole_size().area();
     }
+    kept.valid = false;  // until the images are consistent again (an exception may leave them)
     draw_pinhole(vp, snap, opt, dirty, whole);
     finish_frame(dirty, whole, opt.lens);
     ++redraw.frames;
