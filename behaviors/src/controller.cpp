@@ -177,6 +177,7 @@ void Controller::enter(BehaviorState next, const char* stimulus, double now_s, b
   state_ = next;
   entered_s_ = now_s;
   phase_ = Phase::kMain;
+  square_phase_ = Phase::kMain;
   drive(0.0, 0.0);
   switch (next) {
     case BehaviorState::kSearch:
@@ -250,8 +251,14 @@ int Controller::ir_diff() const {
          static_cast<int>(ir_.value[IrReadings::kFrontRight]);
 }
 
+bool Controller::facing_flat_face() const {
+  return std::max(ir_.value[IrReadings::kFrontLeft], ir_.value[IrReadings::kFrontRight]) >=
+         params_.ir_face_min_diagonal;
+}
+
 bool Controller::docked(double slack) const {
   if (ir_front() <= params_.max_ir_threshold - slack) return false;
+  if (!facing_flat_face()) return false;
   if (std::abs(ir_diff()) <= params_.ir_diff_threshold + slack) return true;
   // A diagonal that sees only the floor looks past the box's end: square-up by the diagonals
   // is impossible there, and the front sensor says we are at the box.

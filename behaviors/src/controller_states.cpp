@@ -34,32 +34,46 @@ void Controller::tick_reposition(double now_s) {
     enter(BehaviorState::kBackoff, "reposition timeout", now_s);
     return;
   }
-  if (phase_ == Phase::kPulse) {
-    if (now_s < phase_deadline_s_) return;
+  switch (square_up(now_s)) {
+    case Squaring::kDocked:
+      enter(BehaviorState::kReadyToPush, "IR front > max, FL ~ FR", now_s);
+      return;
+    case Squaring::kNotAFace:
+      enter(BehaviorState::kBackoff, "narrow obstacle, not the box", now_s);
+      return;
+    case Squaring::kMoving:
+      return;
+  }
+}
+
+Controller::Squaring Controller::square_up(double now_s) {
+  if (square_phase_ == Phase::kPulse) {
+    if (now_s < square_deadline_s_) return Squaring::kMoving;
     // Pause as long as the pulse lasted, so the next decision reads the IR at rest.
     drive(0.0, 0.0);
-    phase_ = Phase::kWait;
-    phase_deadline_s_ = now_s + params_.reposition_pulse_s;
-    return;
+    square_phase_ = Phase::kWait;
+    square_deadline_s_ = now_s + params_.reposition_pulse_s;
+    return Squaring::kMoving;
   }
-  if (phase_ == Phase::kWait && now_s < phase_deadline_s_) return;
-  phase_ = Phase::kMain;
+  if (square_phase_ == Phase::kWait && now_s < square_deadline_s_) return Squaring::kMoving;
+  square_phase_ = Phase::kMain;
   const int diff = ir_diff();
   if (ir_front() <= params_.max_ir_threshold) {
     // Not yet close: creep on, steering gently toward the nearer (higher) diagonal.
     const double u = std::min(0.5, std::max(-0.5, diff / 1000.0));
     drive(params_.creep_speed_mps * (1.0 - u), params_.creep_speed_mps * (1.0 + u));
-  } else if (docked()) {
-    enter(BehaviorState::kReadyToPush, "IR front > max, FL ~ FR", now_s);
-  } else {
-    // Close: square up with turn pulses toward the higher side. Near square the readings
-    // differ less: shorter pulses, so the robot does not swing past the band.
-    const double v = diff > 0 ? params_.turn_speed_mps : -params_.turn_speed_mps;
-    const double scale = std::min(1.0, std::max(0.3, std::abs(diff) / 500.0));
-    drive(-v, v);
-    phase_ = Phase::kPulse;
-    phase_deadline_s_ = now_s + scale * params_.reposition_pulse_s;
+    return Squaring::kMoving;
   }
+  if (!facing_flat_face()) return Squaring::kNotAFace;
+  if (docked()) return Squaring::kDocked;
+  // Close: square up with turn pulses toward the higher side. Near square the readings
+  // differ less: shorter pulses, so the robot does not swing past the band.
+  const double v = diff > 0 ? params_.turn_speed_mps : -params_.turn_speed_mps;
+  const double scale = std::min(1.0, std::max(0.3, std::abs(diff) / 500.0));
+  drive(-v, v);
+  square_phase_ = Phase::kPulse;
+  square_deadline_s_ = now_s + scale * params_.reposition_pulse_s;
+  return Squaring::kMoving;
 }
 
 void Controller::tick_ready(double now_s) {
@@ -100,9 +114,7 @@ void Controller::tick_align(double now_s) {
       }
       status_ = Status::kActive;
       saved_ = box_;
-      drive(params_.push_speed_mps, params_.push_speed_mps);
-      phase_ = Phase::kPush;
-      phase_deadline_s_ = now_s + params_.align_push_s;
+      start_align_push(now_s);
       return;
     }
     case Phase::kPush:
@@ -132,10 +144,12 @@ void Controller::tick_align(double now_s) {
         status_ = Status::kInactive;
         enter(BehaviorState::kReadyToPush, "aligned", now_s);
       } else if (box_.delta_px < saved_.delta_px - params_.progress_min_px) {
-        saved_ = box_;  // Δ shrank: this end is the right one, push again
-        drive(params_.push_speed_mps, params_.push_speed_mps);
-        phase_ = Phase::kPush;
-        phase_deadline_s_ = now_s + params_.align_push_s;
+        // Δ shrank: this end is the right one. The box turned under the robot: square up to
+        // its face again (the thesis's loop re-docks before every push), keeping the turn.
+        saved_ = box_;
+        phase_ = Phase::kSquare;
+        square_phase_ = Phase::kMain;
+        state_deadline_s_ = now_s + params_.reposition_timeout_s;
       } else {
         status_ = Status::kInactive;
         yield_until_s_ = now_s + params_.align_yield_s;
@@ -145,6 +159,9 @@ void Controller::tick_align(double now_s) {
       }
       return;
     }
+    case Phase::kSquare:
+      align_square_up(now_s);
+      return;
     case Phase::kWait:
       drive(0.0, 0.0);
       status_ = Status::kInactive;
@@ -157,6 +174,22 @@ void Controller::tick_align(double now_s) {
     default:
       phase_ = Phase::kMain;
       return;
+  }
+}
+
+void Controller::start_align_push(double now_s) {
+  drive(params_.push_speed_mps, params_.push_speed_mps);
+  phase_ = Phase::kPush;
+  phase_deadline_s_ = now_s + params_.align_push_s;
+}
+
+void Controller::align_square_up(double now_s) {
+  const Squaring result = now_s >= state_deadline_s_ ? Squaring::kNotAFace : square_up(now_s);
+  if (result == Squaring::kDocked) {
+    start_align_push(now_s);
+  } else if (result == Squaring::kNotAFace) {
+    status_ = Status::kInactive;
+    enter(BehaviorState::kBackoff, "lost the box face while aligning", now_s);
   }
 }
 

@@ -51,6 +51,7 @@ const BehaviorParamInfo kTable[] = {
     COOP_REAL(ir_edge_level, 0.0, 1023.0, "diagonal IR past the box end, IR units"),
     COOP_REAL(ir_edge_max_diagonal, 0.0, 1023.0,
               "other diagonal when docked at the box end, IR units"),
+    COOP_REAL(ir_face_min_diagonal, 0.0, 1023.0, "a diagonal at least this when docked, IR units"),
     COOP_REAL(reposition_pulse_s, 0.01, 10.0, "reposition squaring pulse, s"),
     COOP_REAL(settle_s, 0.0, 60.0, "settle after a push, s"),
     COOP_REAL(observer_wait_s, 0.0, 600.0, "wait for valid Observer points, s"),

@@ -2,6 +2,8 @@
 
 #include <cmath>
 #include <cstddef>
+#include <cstdint>
+#include <vector>
 
 namespace coop {
 
@@ -43,6 +45,45 @@ bool is_red(std::uint8_t r, std::uint8_t g, std::uint8_t b, const RedBlobConfig&
   return std::fabs(hue_rad) <= config.hue_tolerance_rad;
 }
 
+namespace {
+
+struct Component {
+  int pixels = 0;
+  double sum_x = 0.0, sum_y = 0.0;
+};
+
+// The largest 4-connected set of marked pixels (the first found on a tie). Clears `mask`.
+Component largest_component(std::vector<std::uint8_t>& mask, int w, int h) {
+  Component best;
+  std::vector<int> stack;
+  for (int start = 0; start < w * h; ++start) {
+    if (!mask[start]) continue;
+    Component c;
+    mask[start] = 0;
+    stack.push_back(start);
+    while (!stack.empty()) {
+      const int i = stack.back();
+      stack.pop_back();
+      const int x = i % w, y = i / w;
+      ++c.pixels;
+      c.sum_x += x;
+      c.sum_y += y;
+      const int next[4] = {x > 0 ? i - 1 : -1, x + 1 < w ? i + 1 : -1, y > 0 ? i - w : -1,
+                           y + 1 < h ? i + w : -1};
+      for (int n : next) {
+        if (n >= 0 && mask[n]) {
+          mask[n] = 0;
+          stack.push_back(n);
+        }
+      }
+    }
+    if (c.pixels > best.pixels) best = c;
+  }
+  return best;
+}
+
+}  // namespace
+
 RedBlob detect_red_blob(const ImageRgb& frame, const RedBlobConfig& config) {
   RedBlob blob;
   const std::size_t pixels =
@@ -53,28 +94,28 @@ RedBlob detect_red_blob(const ImageRgb& frame, const RedBlobConfig& config) {
     blob.dark = true;
     return blob;
   }
-  double sum_x = 0.0, sum_y = 0.0, sum_value = 0.0;
+  const int w = frame.width_px, h = frame.height_px;
+  std::vector<std::uint8_t> red(pixels, 0);
+  double sum_value = 0.0;
   const std::uint8_t* p = frame.rgb.data();
-  for (int y = 0; y < frame.height_px; ++y) {
-    for (int x = 0; x < frame.width_px; ++x, p += 3) {
-      const std::uint8_t r = p[0], g = p[1], b = p[2];
-      const std::uint8_t max_c = r > g ? (r > b ? r : b) : (g > b ? g : b);
-      sum_value += max_c;
-      if (is_red(r, g, b, config)) {
-        ++blob.red_pixels;
-        sum_x += x;
-        sum_y += y;
-      }
+  for (std::size_t i = 0; i < pixels; ++i, p += 3) {
+    const std::uint8_t r = p[0], g = p[1], b = p[2];
+    const std::uint8_t max_c = r > g ? (r > b ? r : b) : (g > b ? g : b);
+    sum_value += max_c;
+    if (is_red(r, g, b, config)) {
+      red[i] = 1;
+      ++blob.red_pixels;
     }
   }
   blob.mean_value = sum_value / (255.0 * static_cast<double>(pixels));
   blob.dark = blob.mean_value < config.dark_max_value;
   blob.fraction = static_cast<double>(blob.red_pixels) / static_cast<double>(pixels);
   blob.seen = blob.red_pixels > 0 && blob.fraction >= config.min_fraction;
-  if (blob.red_pixels > 0) {
+  const Component largest = largest_component(red, w, h);
+  if (largest.pixels > 0) {
     // Pixel centres mapped onto −1 … +1.
-    const double cx = (sum_x / blob.red_pixels + 0.5) / frame.width_px;
-    const double cy = (sum_y / blob.red_pixels + 0.5) / frame.height_px;
+    const double cx = (largest.sum_x / largest.pixels + 0.5) / w;
+    const double cy = (largest.sum_y / largest.pixels + 0.5) / h;
     blob.column = 2.0 * cx - 1.0;
     blob.row = 2.0 * cy - 1.0;
   }

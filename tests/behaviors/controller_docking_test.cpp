@@ -124,6 +124,18 @@ TEST(Reposition, DocksAtTheBoxEndWhereOneDiagonalSeesTheFloor) {
   EXPECT_EQ(turned.state(), BehaviorState::kReposition);
 }
 
+TEST(Reposition, PressedAgainstThePeerBacksOff) {
+  // The front sensor is against something round: both diagonals see only the floor. That is
+  // the peer (or a post), not the box's face: pushing it would pin the peer.
+  Rig rig;
+  rig.robot.set_front_ir(105, 1010, 90);
+  rig.start(BehaviorState::kReposition);
+  rig.tick();
+  rig.tick();
+  EXPECT_EQ(rig.state(), BehaviorState::kBackoff);
+  EXPECT_EQ(rig.last_transition().stimulus, "narrow obstacle, not the box");
+}
+
 TEST(ReadyToPush, HysteresisKeepsItDocked) {
   Rig rig;
   test::set_docked(rig.robot);

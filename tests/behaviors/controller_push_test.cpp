@@ -82,6 +82,26 @@ TEST(AlignBox, ContinuesWhenDeltaShrank) {
   EXPECT_NEAR(rig.controller->last_measure().delta_px, 52.1, 0.1);
 }
 
+TEST(AlignBox, SquaresUpToTheTurnedFaceBeforePushingAgain) {
+  Rig rig;
+  rig.robot.set_peer(2, Status::kInactive, 0.0);
+  start_aligning(rig, kShiftLarge);
+  rig.tick();
+  // The box turned under the robot: its left diagonal is now much nearer the face.
+  rig.run_until([&] { return !pushing(rig); }, rig.params.align_push_s + 1.0);
+  rig.robot.set_front_ir(1000, 950, 650);
+  rig.set_goal_shift(kShiftSmall);
+  // It turns left in place, keeping the turn (ACTIVE), instead of pushing on askew.
+  ASSERT_TRUE(rig.run_until([&] { return rig.robot.wheels().left_mps < 0.0; }, 2.0));
+  EXPECT_GT(rig.robot.wheels().right_mps, 0.0);
+  EXPECT_EQ(rig.state(), BehaviorState::kAlignBox);
+  EXPECT_EQ(rig.controller->status(), Status::kActive);
+  // Square again: the next push follows.
+  test::set_docked(rig.robot);
+  ASSERT_TRUE(rig.run_until([&] { return pushing(rig); }, 1.0));
+  EXPECT_EQ(rig.controller->status(), Status::kActive);
+}
+
 TEST(AlignBox, RememberedWrongEndLeavesOneTurnToThePeer) {
   Rig rig;
   rig.params.remember_wrong_end = 1;

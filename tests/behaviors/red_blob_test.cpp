@@ -24,6 +24,19 @@ TEST(RedBlob, LeftCentreRight) {
   EXPECT_GT(right.column, 0.8);
 }
 
+TEST(RedBlob, SteersToTheLargestBlobNotBetweenTwo) {
+  // Both of the box's markers in view, the nearer (larger) on the right: the centroid of all
+  // red would be near the middle, between them, where there is no marker to push.
+  ImageRgb f = mock::solid_frame(192, 144, test::grey());
+  mock::fill_rect(f, 10, 50, 30, 70, test::red());    // 20 × 20, far marker
+  mock::fill_rect(f, 150, 40, 190, 80, test::red());  // 40 × 40, near marker
+  const RedBlob blob = detect_red_blob(f, config());
+  EXPECT_EQ(blob.red_pixels, 400 + 1600);
+  EXPECT_EQ(blob.side, BlobSide::kRight);
+  EXPECT_NEAR(blob.column, 2.0 * 170.0 / 192.0 - 1.0, 1e-9);  // columns 150–189: centre 170
+  EXPECT_NEAR(blob.row, 2.0 * 60.0 / 144.0 - 1.0, 1e-9);
+}
+
 TEST(RedBlob, FractionCountsRedPixels) {
   const RedBlob blob = detect_red_blob(test::red_patch_frame(0, 30), config());
   EXPECT_EQ(blob.red_pixels, 30 * 40);

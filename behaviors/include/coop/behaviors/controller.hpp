@@ -81,7 +81,8 @@ class Controller {
     kPush,
     kSettle,
     kWait,
-    kTurnIn
+    kTurnIn,
+    kSquare
   };
 
   void sense(double now_s, Robot& robot);
@@ -92,8 +93,14 @@ class Controller {
   void tick_search(double now_s);
   void tick_approach(double now_s);
   void tick_reposition(double now_s);
+  enum class Squaring : std::uint8_t { kMoving, kDocked, kNotAFace };
+  /// One step of creeping up to the box and squaring up to its face (REPOSITION, and ALIGN
+  /// between its pushes); its own phase, so a state can square up inside one of its steps.
+  Squaring square_up(double now_s);
   void tick_ready(double now_s);
   void tick_align(double now_s);
+  void start_align_push(double now_s);
+  void align_square_up(double now_s);  ///< ALIGN between pushes: square up, then push again
   void tick_cooperative(double now_s);
   void cooperative_push_done(double now_s);  ///< after a push: again, READY, or BACKOFF
   bool memory_says_wrong_end();  ///< remember_wrong_end: leave this ALIGN turn to the peer?
@@ -115,6 +122,9 @@ class Controller {
   /// IR_FRONT > max and |IR_FL − IR_FR| ≤ δ (or a diagonal sees past the box's end); `slack`
   /// widens both bands (hysteresis once docked).
   bool docked(double slack = 0.0) const;
+  /// A diagonal sees a flat face: against the round peer (or a post) both diagonals read
+  /// near the floor baseline although the front sensor is pressed against it.
+  bool facing_flat_face() const;
   void save_ir_baseline();
   bool box_moved() const;  ///< a front IR changed by more than ir_change_threshold
   bool any_peer(Status status) const;
@@ -151,7 +161,9 @@ class Controller {
   // The current state's step.
   Phase phase_ = Phase::kMain;
   double phase_deadline_s_ = 0.0;
-  double state_deadline_s_ = 0.0;  ///< the state's timeout
+  double state_deadline_s_ = 0.0;      ///< the state's timeout
+  Phase square_phase_ = Phase::kMain;  ///< square_up's own step
+  double square_deadline_s_ = 0.0;
   double entered_s_ = 0.0;
 
   // Memory across steps.

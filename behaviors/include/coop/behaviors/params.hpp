@@ -49,7 +49,10 @@ struct BehaviorParams {
   double ir_hysteresis = 30.0;         ///< READY TO PUSH stays docked within this IR slack
   double ir_edge_level = 130.0;        ///< a diagonal IR below this sees past the box's end
   double ir_edge_max_diagonal =
-      550.0;                         ///< docked at the box's end: the other diagonal at most this
+      550.0;  ///< docked at the box's end: the other diagonal at most this
+  /// Docked needs a diagonal at least this high (a flat face within about 10 cm): pressed
+  /// against the round peer both diagonals read near the floor baseline (about 90).
+  double ir_face_min_diagonal = 200.0;
   double reposition_pulse_s = 0.15;  ///< REPOSITION: one squaring turn pulse
   double settle_s = 0.5;             ///< after a push: let the box stop before reading the Observer
   double observer_wait_s = 5.0;      ///< wait this long for valid Observer points, then give up

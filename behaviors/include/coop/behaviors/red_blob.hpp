@@ -25,9 +25,11 @@ struct RedBlobConfig {
 
 struct RedBlob {
   int red_pixels = 0;
-  double fraction = 0.0;    ///< red pixels / all pixels
-  double column = 0.0;      ///< centroid column, −1 (left edge) … +1 (right edge); 0 if none
-  double row = 0.0;         ///< centroid row, −1 (top) … +1 (bottom); 0 if none
+  double fraction = 0.0;  ///< red pixels / all pixels
+  /// Centroid of the largest connected red blob (the nearest marker: steering to the centroid
+  /// of all red pixels would lead between the box's two markers, to its middle).
+  double column = 0.0;      ///< −1 (left edge) … +1 (right edge); 0 if none
+  double row = 0.0;         ///< −1 (top) … +1 (bottom); 0 if none
   double mean_value = 0.0;  ///< mean HSV value of the frame, 0–1
   bool seen = false;        ///< fraction ≥ min_fraction
   bool dark = false;        ///< mean_value < dark_max_value (or no frame)
