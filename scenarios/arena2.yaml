@@ -48,4 +48,4 @@ experiment:
       patch_mu: [0.30, 0.65]
       bumps: 3
       bump_radius_m: 0.03
-      bump_hold_force_n: [1.5, 3.5]
+      bump_hold_force_n: [1.5, 3.0]  # all escapable by a jerk (the drive gives 3.2 N)
