@@ -131,6 +131,30 @@ TEST(Drive, WheelNoiseIsSeededAndBounded) {
   EXPECT_NEAR(pa.y - 0.5, 0.975, 0.05 * 0.975);
 }
 
+// The drift's correlation time sets how far a straight run turns off: its heading variance
+// grows with tau (for runs much longer than tau), so 10× tau is about 3× the spread.
+TEST(Drive, SlowerWheelDriftTurnsStraightRunsFurtherOff) {
+  auto heading_sd = [](double tau_s) {
+    double sum2 = 0.0;
+    const int runs = 20;
+    for (int seed = 1; seed <= runs; ++seed) {
+      Scenario s = quiet_arena();
+      s.robot_model.wheel_speed_noise_frac = 0.05;
+      s.robot_model.wheel_speed_noise_tau_s = tau_s;
+      s.robots.push_back(robot_at(0, 1.5, 0.5, kPi / 2));
+      World w(s, static_cast<std::uint64_t>(seed));
+      w.set_wheel_speeds(0, 0.05, 0.05);
+      run(w, 20.0);
+      const double off = w.snapshot().robots[0].pose.theta - kPi / 2;
+      sum2 += off * off;
+    }
+    return std::sqrt(sum2 / runs);
+  };
+  const double fast = heading_sd(0.5), slow = heading_sd(5.0);
+  EXPECT_GT(fast, 0.0);
+  EXPECT_GT(slow, 2.0 * fast);
+}
+
 TEST(Drive, CommandsAreClampedToTheKheperaMaximum) {
   World w = lone_robot_world();
   w.set_wheel_speeds(0, 5.0, 5.0);

@@ -121,6 +121,7 @@ void read_robot_model(MapReader& top, RobotModel& m) {
   r.number("max_drive_force_n", m.max_drive_force_n, Bounds::positive("N"));
   r.number("accel_limit_mps2", m.accel_limit_mps2, Bounds::positive("m/s²"));
   r.number("wheel_speed_noise_frac", m.wheel_speed_noise_frac, Bounds::closed(0.0, 1.0));
+  r.number("wheel_speed_noise_tau_s", m.wheel_speed_noise_tau_s, Bounds::closed(0.01, 600.0, "s"));
   r.number("ir_noise_sd", m.ir_noise_sd, Bounds::closed(0.0, 1023.0, "IR units"));
   r.number("ir_ring_radius_m", m.ir_ring_radius_m, Bounds::positive("m"));
   r.number("ir_height_m", m.ir_height_m, Bounds::non_negative("m"));

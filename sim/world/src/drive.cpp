@@ -27,7 +27,7 @@ void World::Impl::drive_robot(RobotState& r) {
   r.ramp_l += clamp_abs(r.cmd_l - r.ramp_l, dv);
   r.ramp_r += clamp_abs(r.cmd_r - r.ramp_r, dv);
   // Correlated multiplicative noise: the rim speed drifts around the set-point.
-  const double a = std::exp(-dt / kWheelNoiseTau_s), b = std::sqrt(1.0 - a * a);
+  const double a = std::exp(-dt / m.wheel_speed_noise_tau_s), b = std::sqrt(1.0 - a * a);
   const double sd = m.wheel_speed_noise_frac;
   r.noise_l = a * r.noise_l + b * sd * drive_rng.normal();
   r.noise_r = a * r.noise_r + b * sd * drive_rng.normal();

@@ -107,6 +107,7 @@ struct RobotModel {
   double max_drive_force_n = 3.0;        ///< bounded tracking force per wheel, newtons
   double accel_limit_mps2 = 0.20;        ///< speed-profile ramp (300 units/s²)
   double wheel_speed_noise_frac = 0.02;  ///< relative SD of the actual wheel speed, seeded
+  double wheel_speed_noise_tau_s = 0.5;  ///< correlation time of that drift, seconds
   double ir_noise_sd = 6.0;              ///< IR value noise SD, sensor units
   double ir_ring_radius_m = 0.070;
   double ir_height_m = 0.0145;
