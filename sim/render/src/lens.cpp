@@ -177,8 +177,10 @@ SensorNoise::SensorNoise(cv::Size frame, double sd, std::uint64_t seed) : rng_(s
 
 cv::Rect SensorNoise::next_window(cv::Size frame) {
   std::uniform_int_distribution<int> offset(0, kMargin);
-  // The two draws are unsequenced (as since the first version): kept so the frames stay the same.
-  return cv::Rect(offset(rng_), offset(rng_), frame.width, frame.height);
+  // Sequenced: as two arguments of one call their order would be up to the compiler.
+  const int x = offset(rng_);
+  const int y = offset(rng_);
+  return cv::Rect(x, y, frame.width, frame.height);
 }
 
 void SensorNoise::apply(cv::Mat& bgr) {
