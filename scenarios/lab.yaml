@@ -65,6 +65,7 @@ timing:
 # The robots as they behaved in the thesis's runs (calibrated with Experiments A and B).
 robot_model:
   wheel_speed_noise_frac: 0.12  # real robots drift apart when pushing
+  wheel_speed_noise_tau_s: 3.0  # over seconds, not within one: the trials' spread (docs/calibration.md)
 
 behavior:
   push_speed_mps: 0.045

@@ -3,7 +3,7 @@
 # tables (summary.md, summary.csv), the per-trial records and the plots in results/.
 #
 #   tools/run-experiments.sh            # the thesis's trial counts (A 20, B 20, C 10, D 15, E 15):
-#                                       # 11–15 min on 2 cores (measured), plus the build
+#                                       # 4–5 min on 2 cores (measured), plus the build
 #   tools/run-experiments.sh --quick    # 3 trials per experiment, a smoke run
 #   tools/run-experiments.sh --full     # the same as the default
 #   COOP_TRIALS=5 tools/run-experiments.sh   # any count per experiment
