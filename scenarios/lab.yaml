@@ -70,3 +70,4 @@ robot_model:
 behavior:
   push_speed_mps: 0.045
   backoff_after_push: 1         # re-dock after every push (docs/behaviors.md, "After a push")
+  backoff_distance_m: 0.10      # back out of I_min's range, so APPROACH re-aims at the marker (docs/calibration.md)
