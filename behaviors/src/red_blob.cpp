@@ -111,7 +111,7 @@ RedBlob detect_red_blob(const ImageRgb& frame, const RedBlobConfig& config) {
   blob.dark = blob.mean_value < config.dark_max_value;
   blob.fraction = static_cast<double>(blob.red_pixels) / static_cast<double>(pixels);
   blob.seen = blob.red_pixels > 0 && blob.fraction >= config.min_fraction;
-  const Component largest = largest_component(red, w, h);
+  const Component largest = blob.red_pixels > 0 ? largest_component(red, w, h) : Component{};
   if (largest.pixels > 0) {
     // Pixel centres mapped onto −1 … +1.
     const double cx = (largest.sum_x / largest.pixels + 0.5) / w;

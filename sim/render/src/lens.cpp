@@ -183,17 +183,11 @@ cv::Rect SensorNoise::next_window(cv::Size frame) {
   return cv::Rect(x, y, frame.width, frame.height);
 }
 
-void SensorNoise::apply(cv::Mat& bgr) {
-  const cv::Rect roi = next_window(bgr.size());
-  cv::add(bgr, plus_(roi), bgr);
-  cv::subtract(bgr, minus_(roi), bgr);
-}
-
 void SensorNoise::apply(const cv::Mat& src, cv::Mat& dst) {
   const cv::Rect roi = next_window(src.size());
   dst.create(src.size(), src.type());
-  // One pass of saturating add then saturating subtract: the bytes of cv::add then
-  // cv::subtract, with a third less memory traffic.
+  // One pass of saturating add then saturating subtract (cv::add then cv::subtract would read
+  // and write the frame twice). Each byte is read before it is written: in place is safe.
   const int n = src.cols * src.channels();
   for (int y = 0; y < src.rows; ++y) {
     const std::uint8_t* s = src.ptr<std::uint8_t>(y);

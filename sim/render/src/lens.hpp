@@ -58,10 +58,8 @@ class SensorNoise {
   SensorNoise() = default;
   SensorNoise(cv::Size frame, double sd, std::uint64_t seed);
   bool active() const { return !plus_.empty(); }
-  /// Adds noise to a BGR 8UC3 frame of the size given at construction, saturating.
-  void apply(cv::Mat& bgr);
-  /// The same into dst (src untouched, BGR 8UC3; dst must not be src): the same bytes as
-  /// copying src to dst and apply(dst).
+  /// src (BGR 8UC3, the size given at construction) plus noise into dst, saturating; dst may
+  /// be src.
   void apply(const cv::Mat& src, cv::Mat& dst);
 
  private:

@@ -403,14 +403,10 @@ void SceneRenderer::render_overhead(const WorldSnapshot& snapshot, cv::Mat& out,
   m.update_overhead(snapshot, options);
   // The noise changes every frame: applied to a copy, never to the kept frame.
   if (options.noise && m.scenario.overhead.blur_sigma_px > 0.0) {
-    m.bgr.copyTo(out);
-    cv::GaussianBlur(out, out, cv::Size(0, 0), m.scenario.overhead.blur_sigma_px);
-    if (m.noise().active()) m.noise().apply(out);
-  } else if (options.noise && m.noise().active() && options.incremental) {
-    m.noise().apply(m.bgr, out);  // one pass; the bytes of the two below (incremental_test)
+    cv::GaussianBlur(m.bgr, out, cv::Size(0, 0), m.scenario.overhead.blur_sigma_px);
+    if (m.noise().active()) m.noise().apply(out, out);
   } else if (options.noise && m.noise().active()) {
-    m.bgr.copyTo(out);
-    m.noise().apply(out);
+    m.noise().apply(m.bgr, out);
   } else {
     m.bgr.copyTo(out);
   }

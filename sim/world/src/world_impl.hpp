@@ -20,7 +20,6 @@ constexpr double kGravity_mps2 = 9.81;
 constexpr double kSkin_m = b2_polygonRadius;
 /// Khepera IV closed-loop speed limit: ±1200 libkhepera units ≈ 0.814 m/s.
 constexpr double kMaxWheelSpeed_mps = 0.8138;
-/// Correlation time of the wheel-speed noise (slowly drifting, like tyre and motor variation).
 /// Per step, the share of the proportional wheel force added to the integral (load take-up in
 /// about 1 / gain steps).
 constexpr double kDriveIntegralGain = 0.2;
