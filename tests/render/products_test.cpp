@@ -73,6 +73,34 @@ TEST(TimeLapse, EveryIntervalLeavesItsBoxInThePicture) {
   }
 }
 
+TEST(TimeLapse, WithABackgroundKeepsOnlyTheMovingObjects) {
+  const Scenario sc = arena1();
+  SceneRenderer r(context(), sc);
+  const auto trial = sliding_box(sc, 5);
+  OverheadOptions empty;
+  empty.draw_box = false;
+  empty.draw_robots = false;
+  const cv::Mat background = r.render_overhead(trial[0], empty);
+  const std::size_t frame_bytes = background.total() * background.elemSize();
+  TimeLapse cropped, whole;
+  cropped.set_background(background);
+  for (const auto& s : trial) {
+    const cv::Mat frame = r.render_overhead(s);
+    cropped.add(frame);
+    whole.add(frame);
+  }
+  EXPECT_EQ(whole.kept_bytes(), trial.size() * frame_bytes);
+  EXPECT_GT(cropped.kept_bytes(), 0u);
+  EXPECT_LT(cropped.kept_bytes(), trial.size() * frame_bytes / 20);
+  // A frame in which nothing moved adds nothing and changes nothing.
+  TimeLapse still;
+  still.set_background(background);
+  still.add(background);
+  EXPECT_EQ(still.kept_bytes(), 0u);
+  EXPECT_EQ(cv::norm(still.compose(), background, cv::NORM_INF), 0.0);
+  EXPECT_THROW(still.set_background(background), std::logic_error);
+}
+
 TEST(TimeLapse, ThinsFramesAndWritesPng) {
   TimeLapseOptions opt;
   opt.max_frames = 4;

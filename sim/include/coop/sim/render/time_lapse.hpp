@@ -26,23 +26,37 @@ class TimeLapse {
  public:
   explicit TimeLapse(const TimeLapseOptions& options = {});
   /// The scene without its moving objects (e.g. SceneRenderer::render_overhead with draw_box and
-  /// draw_robots off). Without one, the per-pixel median of the frames is used.
+  /// draw_robots off). Without one, the per-pixel median of the frames is used. With one, only
+  /// each frame's moving objects are kept (a crop), not the whole frame. Call before add();
+  /// throws std::logic_error after it.
   void set_background(const cv::Mat& bgr);
   /// Adds a BGR 8UC3 frame (all frames and the background must have the same size).
   void add(const cv::Mat& bgr);
   int frame_count() const { return static_cast<int>(frames_.size()); }
+  /// Bytes of frame pixels held (crops with a background, whole frames without).
+  std::size_t kept_bytes() const;
   /// The composite, BGR 8UC3. Throws std::logic_error with no frames.
   cv::Mat compose() const;
   /// compose() written as PNG; throws std::runtime_error if it cannot be written.
   void write_png(const std::string& path) const;
 
  private:
+  /// A frame's moving objects: the pixels inside `rect` and which of them moved. Without a
+  /// background yet, the whole frame and an empty mask (found at compose()).
+  struct Kept {
+    cv::Mat pixels;
+    cv::Mat mask;
+    cv::Rect rect;
+  };
+  cv::Mat moving_mask(const cv::Mat& frame, const cv::Mat& background) const;
+  Kept keep(const cv::Mat& frame) const;
   cv::Mat median_background() const;
   TimeLapseOptions options_;
   cv::Mat background_;
-  std::vector<cv::Mat> frames_;
+  std::vector<Kept> frames_;
   int stride_ = 1;  // keep every stride_-th added frame
   int added_ = 0;
+  cv::Size size_;  // of the first frame
 };
 
 /// A video of BGR frames over cv::VideoWriter. "MJPG" in an .avi needs no codec library
