@@ -89,8 +89,8 @@ cv::Mat TimeLapse::compose() const {
   const std::size_t n = frames_.size();
   for (std::size_t k = 0; k < n; ++k) {
     const Kept& f = frames_[k];
-    const cv::Mat mask = f.mask.empty() ? moving_mask(f.pixels, background) : f.mask;
     if (f.rect.empty()) continue;  // nothing moved in this frame
+    const cv::Mat mask = f.mask.empty() ? moving_mask(f.pixels, background) : f.mask;
     const double alpha = n == 1 ? 1.0
                                 : options_.first_alpha + (1.0 - options_.first_alpha) *
                                                              static_cast<double>(k) / (n - 1);
