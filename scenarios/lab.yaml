@@ -64,10 +64,11 @@ timing:
 
 # The robots as they behaved in the thesis's runs (calibrated with Experiments A and B).
 robot_model:
-  wheel_speed_noise_frac: 0.12  # real robots drift apart when pushing
+  wheel_speed_noise_frac: 0.10  # real robots drift apart when pushing
   wheel_speed_noise_tau_s: 3.0  # over seconds, not within one: the trials' spread (docs/calibration.md)
 
 behavior:
-  push_speed_mps: 0.045
+  push_speed_mps: 0.05
+  creep_speed_mps: 0.04         # REPOSITION's last centimetres (docs/calibration.md, 11)
   backoff_after_push: 1         # re-dock after every push (docs/behaviors.md, "After a push")
   backoff_distance_m: 0.10      # back out of I_min's range, so APPROACH re-aims at the marker (docs/calibration.md)
