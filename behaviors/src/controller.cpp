@@ -256,6 +256,13 @@ bool Controller::facing_flat_face() const {
          params_.ir_face_min_diagonal;
 }
 
+bool Controller::grazing_box_end() const {
+  const int left = ir_.value[IrReadings::kFrontLeft];
+  const int right = ir_.value[IrReadings::kFrontRight];
+  return std::max(left, right) >= params_.ir_edge_level &&
+         std::min(left, right) < params_.ir_edge_level;
+}
+
 bool Controller::docked(double slack) const {
   if (ir_front() <= params_.max_ir_threshold - slack) return false;
   if (!facing_flat_face()) return false;

@@ -64,7 +64,16 @@ Controller::Squaring Controller::square_up(double now_s) {
     drive(params_.creep_speed_mps * (1.0 - u), params_.creep_speed_mps * (1.0 + u));
     return Squaring::kMoving;
   }
-  if (!facing_flat_face()) return Squaring::kNotAFace;
+  if (!facing_flat_face()) {
+    if (!grazing_box_end()) return Squaring::kNotAFace;
+    // At the box's end, come in at a slant: the outer diagonal looks past the end and the
+    // inner one along the face. Turning toward the outer one squares the robot to the face.
+    const double v = diff > 0 ? -params_.turn_speed_mps : params_.turn_speed_mps;
+    drive(-v, v);
+    square_phase_ = Phase::kPulse;
+    square_deadline_s_ = now_s + params_.reposition_pulse_s;
+    return Squaring::kMoving;
+  }
   if (docked()) return Squaring::kDocked;
   // Close: square up with turn pulses toward the higher side. Near square the readings
   // differ less: shorter pulses, so the robot does not swing past the band.

@@ -136,6 +136,22 @@ TEST(Reposition, PressedAgainstThePeerBacksOff) {
   EXPECT_EQ(rig.last_transition().stimulus, "narrow obstacle, not the box");
 }
 
+TEST(Reposition, AtTheBoxEndMetAtASlantTurnsTowardTheOuterDiagonal) {
+  // Box2D IR at the box's end, turned 27° toward its middle: the front-left diagonal looks past
+  // the end (floor), the front-right one along the face. Not the peer: square up, by turning
+  // left, which points the front-right diagonal at the face.
+  Rig rig;
+  rig.robot.set_front_ir(83, 1005, 165);
+  rig.start(BehaviorState::kReposition);
+  rig.tick();
+  EXPECT_EQ(rig.state(), BehaviorState::kReposition);
+  EXPECT_LT(rig.robot.wheels().left_mps, 0.0);
+  EXPECT_GT(rig.robot.wheels().right_mps, 0.0);
+  // Turned 15° toward square the front-right diagonal reads the face: docked at the end.
+  rig.robot.set_front_ir(83, 1010, 330);
+  ASSERT_TRUE(rig.run_until_state(BehaviorState::kReadyToPush, 1.0));
+}
+
 TEST(ReadyToPush, HysteresisKeepsItDocked) {
   Rig rig;
   test::set_docked(rig.robot);

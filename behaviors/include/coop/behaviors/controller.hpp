@@ -122,6 +122,9 @@ class Controller {
   /// IR_FRONT > max and |IR_FL − IR_FR| ≤ δ (or a diagonal sees past the box's end); `slack`
   /// widens both bands (hysteresis once docked).
   bool docked(double slack = 0.0) const;
+  /// Front against something, no diagonal on a flat face, one diagonal above the floor: the box's
+  /// end met at a slant (against the round peer both diagonals read the floor).
+  bool grazing_box_end() const;
   /// A diagonal sees a flat face: against the round peer (or a post) both diagonals read
   /// near the floor baseline although the front sensor is pressed against it.
   bool facing_flat_face() const;
