@@ -64,21 +64,16 @@ Controller::Squaring Controller::square_up(double now_s) {
     drive(params_.creep_speed_mps * (1.0 - u), params_.creep_speed_mps * (1.0 + u));
     return Squaring::kMoving;
   }
-  if (!facing_flat_face()) {
-    if (!grazing_box_end()) return Squaring::kNotAFace;
-    // At the box's end, come in at a slant: the outer diagonal looks past the end and the
-    // inner one along the face. Turning toward the outer one squares the robot to the face.
-    const double v = diff > 0 ? -params_.turn_speed_mps : params_.turn_speed_mps;
-    drive(-v, v);
-    square_phase_ = Phase::kPulse;
-    square_deadline_s_ = now_s + params_.reposition_pulse_s;
-    return Squaring::kMoving;
-  }
-  if (docked()) return Squaring::kDocked;
-  // Close: square up with turn pulses toward the higher side. Near square the readings
-  // differ less: shorter pulses, so the robot does not swing past the band.
-  const double v = diff > 0 ? params_.turn_speed_mps : -params_.turn_speed_mps;
-  const double scale = std::min(1.0, std::max(0.3, std::abs(diff) / 500.0));
+  const bool slanted_at_end = !facing_flat_face();
+  if (slanted_at_end && !grazing_box_end()) return Squaring::kNotAFace;
+  if (docked()) return Squaring::kDocked;  // never at a slant: no diagonal on a face
+  // Close: square up with turn pulses toward the higher diagonal. Near square the readings
+  // differ less: shorter pulses, so the robot does not swing past the band. At the box's end
+  // met at a slant the outer diagonal looks past the end and the inner one along the face:
+  // turning toward the outer (lower) one squares the robot, with whole pulses.
+  const bool turn_left = (diff > 0) != slanted_at_end;
+  const double v = turn_left ? params_.turn_speed_mps : -params_.turn_speed_mps;
+  const double scale = slanted_at_end ? 1.0 : std::min(1.0, std::max(0.3, std::abs(diff) / 500.0));
   drive(-v, v);
   square_phase_ = Phase::kPulse;
   square_deadline_s_ = now_s + scale * params_.reposition_pulse_s;

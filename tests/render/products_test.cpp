@@ -37,17 +37,22 @@ std::vector<WorldSnapshot> sliding_box(const Scenario& sc, int n) {
   return out;
 }
 
+// The scene without the box and the robots: a time-lapse background.
+cv::Mat background_of(SceneRenderer& r, const WorldSnapshot& s) {
+  OverheadOptions empty;
+  empty.draw_box = false;
+  empty.draw_robots = false;
+  return r.render_overhead(s, empty);
+}
+
 TEST(TimeLapse, EveryIntervalLeavesItsBoxInThePicture) {
   const Scenario sc = arena1();
   SceneRenderer r(context(), sc);
   const auto trial = sliding_box(sc, 5);
-  OverheadOptions empty;
-  empty.draw_box = false;
-  empty.draw_robots = false;
   for (bool with_background : {true, false}) {
     SCOPED_TRACE(with_background ? "background" : "median");
     TimeLapse lapse;
-    if (with_background) lapse.set_background(r.render_overhead(trial[0], empty));
+    if (with_background) lapse.set_background(background_of(r, trial[0]));
     for (const auto& s : trial) lapse.add(r.render_overhead(s));
     const cv::Mat picture = lapse.compose();
     if (std::getenv("COOP_RENDER_KEEP") != nullptr)
@@ -77,10 +82,7 @@ TEST(TimeLapse, WithABackgroundKeepsOnlyTheMovingObjects) {
   const Scenario sc = arena1();
   SceneRenderer r(context(), sc);
   const auto trial = sliding_box(sc, 5);
-  OverheadOptions empty;
-  empty.draw_box = false;
-  empty.draw_robots = false;
-  const cv::Mat background = r.render_overhead(trial[0], empty);
+  const cv::Mat background = background_of(r, trial[0]);
   const std::size_t frame_bytes = background.total() * background.elemSize();
   TimeLapse cropped, whole;
   cropped.set_background(background);
