@@ -68,7 +68,56 @@ void unite_overlapping(std::vector<cv::Rect>& rects) {
   }
 }
 
+/// Mean distance from the centroid along `axis` of the mask's pixels on each side, and their
+/// counts: [0] the positive side, [1] the negative one.
+void half_means(const cv::Mat& mask, cv::Point2d centroid, cv::Point2d axis,
+                std::array<double, 2>& mean, std::array<double, 2>& count) {
+  std::array<double, 2> sum{};
+  count = {};
+  for (int y = 0; y < mask.rows; ++y) {
+    const std::uint8_t* row = mask.ptr<std::uint8_t>(y);
+    for (int x = 0; x < mask.cols; ++x) {
+      if (!row[x]) continue;
+      const double t = (x - centroid.x) * axis.x + (y - centroid.y) * axis.y;
+      const std::size_t side = t >= 0 ? 0 : 1;
+      sum[side] += std::abs(t);
+      count[side] += 1;
+    }
+  }
+  for (std::size_t k = 0; k < 2; ++k) mean[k] = count[k] > 0 ? sum[k] / count[k] : 0.0;
+}
+
 }  // namespace
+
+std::array<Blob, 2> split_blob(const cv::Mat& mask, const Blob& blob, double expected_area_px2) {
+  const cv::Moments m = cv::moments(mask, true);
+  std::array<Blob, 2> out;
+  if (m.m00 <= 0.0) return out;
+  const cv::Point2d c(m.m10 / m.m00, m.m01 / m.m00);
+  const double phi = 0.5 * std::atan2(2 * m.mu11, m.mu20 - m.mu02);
+  const cv::Point2d axis(std::cos(phi), std::sin(phi));
+  // Across the axis the blob is one marker wide (variance of a uniform width w: w²/12), so one
+  // marker's length along the axis is its expected area over that width.
+  const double var_across =
+      (m.mu20 + m.mu02) / m.m00 - (std::cos(phi) * std::cos(phi) * m.mu20 / m.m00 +
+                                   2 * std::cos(phi) * std::sin(phi) * m.mu11 / m.m00 +
+                                   std::sin(phi) * std::sin(phi) * m.mu02 / m.m00);
+  const double width = std::sqrt(12.0 * std::max(var_across, 1.0));
+  const double length = expected_area_px2 / width;
+  std::array<double, 2> mean{}, count{};
+  half_means(mask, c, axis, mean, count);
+  for (std::size_t k = 0; k < 2; ++k) {
+    // Two markers of length s at ±h: apart (h ≥ s/2), a half is one marker and its mean is h;
+    // overlapping, a half is uniform over [0, h + s/2] and its mean is (h + s/2)/2.
+    const double h = mean[k] >= length / 2 ? mean[k] : 2 * mean[k] - length / 2;
+    const double sign = k == 0 ? 1.0 : -1.0;
+    out[k].valid = true;
+    out[k].centroid_px = cv::Point2d(blob.bbox.x, blob.bbox.y) + c + sign * std::max(h, 0.0) * axis;
+    out[k].area_px = count[k];
+    out[k].bbox = blob.bbox;
+  }
+  return out;
+}
 
 ObserverPoints Detections::points() const {
   ObserverPoints out;
@@ -208,6 +257,48 @@ std::vector<Blob> Detector::merge(std::vector<Fragment> frags) const {
   return out;
 }
 
+void Detector::split_merged(const cv::Mat& bgr, std::vector<Blob>& red, bool& split) {
+  split = false;
+  if (red.empty() || sizes_.empty()) return;
+  const Blob& big = red.front();  // sorted by area: only the largest can hold two markers
+  const double expected = sizes_.area_at(big.centroid_px);
+  if (!(expected > 0.0) || big.area_px < options_.split_area_factor * expected) return;
+  cv::cvtColor(bgr(big.bbox), roi_hsv_, cv::COLOR_BGR2HSV);
+  classify(roi_hsv_, 0, roi_bits_);
+  cv::bitwise_and(roi_bits_, cv::Scalar(1), roi_bits_);
+  const std::array<Blob, 2> halves = split_blob(roi_bits_, big, expected);
+  if (!halves[0].valid || !halves[1].valid) return;
+  red.erase(red.begin());
+  red.insert(red.begin(), halves.begin(), halves.end());
+  split = true;
+}
+
+void Detector::label_markers(const std::vector<Blob>& red, Detections& d) {
+  const std::size_t n = std::min<std::size_t>(red.size(), 2);
+  std::array<Blob, 2> m{};
+  for (std::size_t i = 0; i < n; ++i) m[i] = red[i];
+  auto cost = [&](const Blob& blob, std::size_t label) {
+    return seen_[label] ? cv::norm(blob.centroid_px - last_px_[label]) : 0.0;
+  };
+  bool swap = false;
+  if (n == 2 && seen_[0] && seen_[1]) {
+    swap = cost(m[0], 1) + cost(m[1], 0) < cost(m[0], 0) + cost(m[1], 1);
+  } else if (n == 2) {
+    swap = m[1].centroid_px.x < m[0].centroid_px.x ||
+           (m[1].centroid_px.x == m[0].centroid_px.x && m[1].centroid_px.y < m[0].centroid_px.y);
+  } else if (n == 1 && seen_[0] && seen_[1]) {
+    swap = cost(m[0], 1) < cost(m[0], 0);  // the one marker seen is the nearer of the two
+  }
+  if (swap) std::swap(m[0], m[1]);
+  d.marker_a = m[0];
+  d.marker_b = m[1];
+  for (std::size_t k = 0; k < 2; ++k) {
+    if (!m[k].valid) continue;
+    seen_[k] = true;
+    last_px_[k] = m[k].centroid_px;
+  }
+}
+
 Detections Detector::detect(const cv::Mat& bgr, std::uint32_t seq, double stamp_s) {
   if (bgr.empty() || bgr.type() != CV_8UC3)
     throw std::invalid_argument("observer: detect() needs a non-empty 8-bit BGR image");
@@ -226,16 +317,8 @@ Detections Detector::detect(const cv::Mat& bgr, std::uint32_t seq, double stamp_
 
   std::vector<Blob> red = merge(fragments_of(bgr, 0));
   d.red_candidates = static_cast<int>(red.size());
-  if (red.size() >= 2) {
-    Blob a = red[0], b = red[1];
-    const bool swap = b.centroid_px.x < a.centroid_px.x ||
-                      (b.centroid_px.x == a.centroid_px.x && b.centroid_px.y < a.centroid_px.y);
-    if (swap) std::swap(a, b);
-    d.marker_a = a;
-    d.marker_b = b;
-  } else if (red.size() == 1) {
-    d.marker_a = red[0];
-  }
+  split_merged(bgr, red, d.split);
+  label_markers(red, d);
 
   std::vector<Blob> green = merge(fragments_of(bgr, 1));
   if (!green.empty()) d.goal = green[0];

@@ -174,6 +174,9 @@ std::string record_to_json(const TrialRecord& r) {
   o << "},\"transitions_total\":" << r.transitions_total
     << ",\"observer_frames\":" << r.observer_frames
     << ",\"observer_valid_fraction\":" << num(r.observer_valid_fraction)
+    << ",\"markers_valid_fraction\":" << num(r.markers_valid_fraction)
+    << ",\"longest_markers_invalid_s\":" << num(r.longest_markers_invalid_s)
+    << ",\"box_moved_m\":" << num(r.box_moved_m) << ",\"box_turned_deg\":" << num(r.box_turned_deg)
     << ",\"placement_attempts\":" << r.placement_attempts
     << ",\"start_box\":" << pose_json(r.start_box) << ",\"start_goal\":" << pose_json(r.start_goal)
     << ",\"arena_size\":" << vec_json(r.arena_size) << ",\"box_size\":" << vec_json(r.box_size)
@@ -206,6 +209,10 @@ TrialRecord record_from_json(const std::string& line, const std::string& where) 
     r.transitions_total = n["transitions_total"].as<int>(0);
     r.observer_frames = n["observer_frames"].as<int>(0);
     r.observer_valid_fraction = get_num(n, "observer_valid_fraction");
+    r.markers_valid_fraction = get_num(n, "markers_valid_fraction");
+    r.longest_markers_invalid_s = get_num(n, "longest_markers_invalid_s");
+    r.box_moved_m = get_num(n, "box_moved_m");
+    r.box_turned_deg = get_num(n, "box_turned_deg");
     r.placement_attempts = n["placement_attempts"].as<int>(0);
     r.start_box = pose_from(n["start_box"]);
     r.start_goal = pose_from(n["start_goal"]);
@@ -241,8 +248,9 @@ std::string records_csv_header() {
   for (int i = 0; i < kBehaviorStateCount; ++i) h += std::string(",share_") + state_name(i);
   for (int i = 0; i < kBehaviorStateCount; ++i) h += std::string(",into_") + state_name(i);
   return h +
-         ",transitions_total,observer_frames,observer_valid_fraction,placement_attempts,box_x,box_"
-         "y,box_theta,goal_x,goal_y";
+         ",transitions_total,observer_frames,observer_valid_fraction,markers_valid_fraction,"
+         "longest_markers_invalid_s,box_moved_m,box_turned_deg,placement_attempts,box_x,box_y,"
+         "box_theta,goal_x,goal_y";
 }
 
 std::string record_to_csv(const TrialRecord& r) {
@@ -257,9 +265,11 @@ std::string record_to_csv(const TrialRecord& r) {
   for (double s : r.time_share) o << ',' << csv_num(s);
   for (int c : r.transitions_into) o << ',' << c;
   o << ',' << r.transitions_total << ',' << r.observer_frames << ','
-    << csv_num(r.observer_valid_fraction) << ',' << r.placement_attempts << ','
-    << csv_num(r.start_box.x) << ',' << csv_num(r.start_box.y) << ',' << csv_num(r.start_box.theta)
-    << ',' << csv_num(r.start_goal.x) << ',' << csv_num(r.start_goal.y);
+    << csv_num(r.observer_valid_fraction) << ',' << csv_num(r.markers_valid_fraction) << ','
+    << csv_num(r.longest_markers_invalid_s) << ',' << csv_num(r.box_moved_m) << ','
+    << csv_num(r.box_turned_deg) << ',' << r.placement_attempts << ',' << csv_num(r.start_box.x)
+    << ',' << csv_num(r.start_box.y) << ',' << csv_num(r.start_box.theta) << ','
+    << csv_num(r.start_goal.x) << ',' << csv_num(r.start_goal.y);
   return o.str();
 }
 

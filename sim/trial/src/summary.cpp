@@ -67,6 +67,30 @@ void metric_table(std::ostringstream& o, const std::vector<ScenarioSummary>& sum
   }
 }
 
+void observer_and_box(const std::vector<const TrialRecord*>& ran, ScenarioSummary& s) {
+  std::vector<double> valid, longest, moved, turned;
+  for (const TrialRecord* r : ran) {
+    valid.push_back(r->markers_valid_fraction);
+    longest.push_back(r->longest_markers_invalid_s);
+    moved.push_back(r->box_moved_m);
+    turned.push_back(r->box_turned_deg);
+    if (std::isfinite(r->markers_valid_fraction) &&
+        !(r->markers_valid_fraction >= s.worst_markers_valid))
+      s.worst_markers_valid = r->markers_valid_fraction;
+    if (std::isfinite(r->longest_markers_invalid_s) &&
+        !(r->longest_markers_invalid_s <= s.worst_longest_invalid_s))
+      s.worst_longest_invalid_s = r->longest_markers_invalid_s;
+  }
+  s.markers_valid = stat_of(valid);
+  s.longest_invalid_s = stat_of(longest);
+  s.box_moved_m = stat_of(moved);
+  s.box_turned_deg = stat_of(turned);
+}
+
+std::string mean_sd(const Stat& st, double scale, int decimals) {
+  return fmt(st.mean * scale, decimals) + " ± " + fmt(st.sd * scale, decimals);
+}
+
 }  // namespace
 
 std::vector<ScenarioSummary> summarise(const std::vector<TrialRecord>& records) {
@@ -104,6 +128,7 @@ std::vector<ScenarioSummary> summarise(const std::vector<TrialRecord>& records) 
       const Stat st = stat_of(shares);
       s.time_share[static_cast<std::size_t>(i)] = st.n ? st.mean : 0.0;
     }
+    observer_and_box(ran, s);
     s.transitions_mean = stat_of(transitions).mean;
     s.wall_time_mean_s = stat_of(wall).mean;
     s.sim_time_mean_s = stat_of(simt).mean;
@@ -144,6 +169,17 @@ std::string summary_markdown(const std::vector<ScenarioSummary>& sums, const std
     for (double v : s.time_share) o << ' ' << fmt(100.0 * v, 1) << " |";
     o << ' ' << fmt(s.transitions_mean, 1) << " |\n";
   }
+  o << "\n## Observer and box\n\nPer trial (mean ± SD over trials that ran, and the worst "
+       "trial): frames in which the Observer saw both box markers, the longest stretch without "
+       "them, and how far the box moved and turned from start to end (ground truth).\n\n"
+       "| scenario | both markers valid (% of frames) | worst trial (%) | longest invalid "
+       "stretch (s) | worst trial (s) | box moved (m) | box turned (deg) |\n"
+       "|---|---|---|---|---|---|---|\n";
+  for (const ScenarioSummary& s : sums)
+    o << "| " << s.scenario << " | " << mean_sd(s.markers_valid, 100.0, 1) << " | "
+      << fmt(100.0 * s.worst_markers_valid, 1) << " | " << mean_sd(s.longest_invalid_s, 1.0, 1)
+      << " | " << fmt(s.worst_longest_invalid_s, 1) << " | " << mean_sd(s.box_moved_m, 1.0, 2)
+      << " | " << mean_sd(s.box_turned_deg, 1.0, 1) << " |\n";
   return o.str();
 }
 
@@ -166,6 +202,16 @@ std::string summary_csv(const std::vector<ScenarioSummary>& sums) {
           << num(s.trials ? static_cast<double>(s.successes) / s.trials : kNaN) << ',' << source
           << ',' << c.key << ',' << st.n << ',' << num(st.mean) << ',' << num(st.sd) << '\n';
       }
+  // Per-trial quantities over every trial that ran, not only the successes.
+  for (const ScenarioSummary& s : sums)
+    for (const auto& [key, st] :
+         {std::pair<const char*, const Stat*>{"markers_valid_fraction", &s.markers_valid},
+          {"longest_markers_invalid_s", &s.longest_invalid_s},
+          {"box_moved_m", &s.box_moved_m},
+          {"box_turned_deg", &s.box_turned_deg}})
+      o << s.scenario << ',' << s.trials << ',' << s.successes << ','
+        << num(s.trials ? static_cast<double>(s.successes) / s.trials : kNaN) << ",trial," << key
+        << ',' << st->n << ',' << num(st->mean) << ',' << num(st->sd) << '\n';
   return o.str();
 }
 

@@ -97,6 +97,34 @@ std::string trial_stem(const std::string& results_dir, const std::string& label,
       .string();
 }
 
+namespace {
+
+/// Frames with both markers valid, and the longest run of frames without, seconds (from the
+/// first frame that missed one to the next that had both).
+class ValidityTally {
+ public:
+  void add(double time_s, bool both_valid) {
+    ++frames_;
+    if (both_valid) {
+      ++valid_;
+      if (invalid_since_s_ >= 0) longest_s_ = std::max(longest_s_, time_s - invalid_since_s_);
+      invalid_since_s_ = -1;
+    } else if (invalid_since_s_ < 0) {
+      invalid_since_s_ = time_s;
+    } else {
+      longest_s_ = std::max(longest_s_, time_s - invalid_since_s_);
+    }
+  }
+  double fraction() const { return frames_ ? static_cast<double>(valid_) / frames_ : 0.0; }
+  double longest_invalid_s() const { return longest_s_; }
+
+ private:
+  int frames_ = 0, valid_ = 0;
+  double invalid_since_s_ = -1, longest_s_ = 0;
+};
+
+}  // namespace
+
 TrialOutput run_trial(const sim::Scenario& scenario, const TrialOptions& opt) {
   const auto wall_start = std::chrono::steady_clock::now();
   const std::uint64_t seed =
@@ -108,6 +136,7 @@ TrialOutput run_trial(const sim::Scenario& scenario, const TrialOptions& opt) {
   sim::World world(sc, derive_seed(seed, kWorld));
   sim::render::SceneRenderer renderer(render_context(), sc, derive_seed(seed, kRender));
   observer::Detector detector(sc.observer);
+  detector.set_marker_sizes(marker_size_map(sc, renderer.overhead_model()));
   observer::ObserverBoard board;
   platform_sim::StatusBoard statuses;
 
@@ -177,6 +206,7 @@ TrialOutput run_trial(const sim::Scenario& scenario, const TrialOptions& opt) {
   observer::Detections last;
   bool have_frame = false;
   int valid_frames = 0;
+  ValidityTally markers_seen;
   std::uint32_t seq = 0;
   std::uint64_t hash = 0;
   StopCheck stop;
@@ -198,6 +228,7 @@ TrialOutput run_trial(const sim::Scenario& scenario, const TrialOptions& opt) {
       board.publish(pts);
       if (network) network->publisher().publish(pts);
       if (pts.marker_a.valid && pts.marker_b.valid && pts.goal.valid) ++valid_frames;
+      markers_seen.add(now, pts.marker_a.valid && pts.marker_b.valid);
       out.trace.samples.push_back(sample_of(sc, snap, pts));
       hash = mix_hash(hash, world.state_hash());
       if (media && opt.video) {
@@ -252,6 +283,12 @@ TrialOutput run_trial(const sim::Scenario& scenario, const TrialOptions& opt) {
   rec.sim_time_s = end.time_s;
   rec.observer_frames = static_cast<int>(seq);
   rec.observer_valid_fraction = seq ? static_cast<double>(valid_frames) / seq : 0.0;
+  markers_seen.add(end.time_s, last.marker_a.valid && last.marker_b.valid);
+  rec.markers_valid_fraction = markers_seen.fraction();
+  rec.longest_markers_invalid_s = markers_seen.longest_invalid_s();
+  rec.box_moved_m = std::hypot(end.box.pose.x - placement.box.x, end.box.pose.y - placement.box.y);
+  rec.box_turned_deg =
+      std::abs(std::remainder(end.box.pose.theta - placement.box.theta, 2 * M_PI)) * 180 / M_PI;
   const TrialMetrics metrics =
       compute_trial_metrics(sc, renderer.overhead_model(), out.trace, end.time_s, stop.stop);
   rec.observer = metrics.observer;

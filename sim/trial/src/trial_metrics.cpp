@@ -7,9 +7,7 @@
 #include "coop/observer/metrics.hpp"
 
 namespace coop::trial {
-namespace {
 
-// The simulated camera's exact model as a calibration (what a perfect checkerboard run gives).
 observer::CameraCalibration calibration_of(const sim::render::CameraModel& cam) {
   observer::CameraCalibration cal;
   cal.image_size = cv::Size(cam.width_px, cam.height_px);
@@ -20,6 +18,19 @@ observer::CameraCalibration calibration_of(const sim::render::CameraModel& cam) 
   cal.tvec = cam.tvec;
   return cal;
 }
+
+observer::MarkerSizeMap marker_size_map(const sim::Scenario& sc,
+                                        const sim::render::CameraModel& camera) {
+  const sim::MarkerConfig& mk = sc.box.markers;
+  // The cube that holds one marker: a cube marker itself, or a patch on the top and the side.
+  const double centre_m =
+      mk.kind == sim::MarkerKind::kCube ? mk.size_m / 2 : sc.box.height_m - mk.size_m / 2;
+  return observer::build_marker_size_map(observer::FloorMapper(calibration_of(camera)),
+                                         cv::Size(camera.width_px, camera.height_px), mk.size_m,
+                                         centre_m);
+}
+
+namespace {
 
 cv::Point2d pt(const PixelPoint& p) {
   return cv::Point2d(p.x_px, p.y_px);

@@ -1,5 +1,6 @@
-// The Observer's colour-blob pipeline: one BGR frame → raw pixel points. No tracking, no
-// prediction: whatever is not seen in this frame is invalid.
+// The Observer's colour-blob pipeline: one BGR frame → raw pixel points. No prediction: whatever
+// is not seen in this frame is invalid. The one memory kept is which marker is A and which is B
+// (by nearness to the last frame's), so the labels do not swap as the box turns.
 #pragma once
 
 #include <array>
@@ -9,6 +10,7 @@
 
 #include <opencv2/core.hpp>
 
+#include "coop/observer/marker_size.hpp"
 #include "coop/platform/types.hpp"
 #include "coop/sim/scenario.hpp"
 
@@ -26,12 +28,13 @@ struct Blob {
 struct Detections {
   std::uint32_t seq = 0;  ///< frame sequence number
   double stamp_s = 0.0;   ///< capture time, seconds
-  Blob marker_a;          ///< the red marker with the smaller x (ties: smaller y); if
-                          ///< only one red blob is seen, it is A and B is invalid
-  Blob marker_b;          ///< the other red marker
+  Blob marker_a;          ///< one red marker: the one nearer the last frame's A; with no
+                          ///< history, the smaller x (ties: smaller y)
+  Blob marker_b;          ///< the other red marker; a marker not seen (occluded) is invalid
   Blob goal;              ///< the largest green blob
   std::vector<std::pair<int, Blob>> robots;  ///< per configured robot id, in config order
-  int red_candidates = 0;                    ///< red blobs above the minimum area (after merging)
+  int red_candidates = 0;  ///< red blobs above the minimum area (after merging, before splitting)
+  bool split = false;      ///< the markers came from one blob split in two
 
   /// The raw points the board publishes.
   ObserverPoints points() const;
@@ -47,6 +50,9 @@ struct DetectorOptions {
   /// full resolution in its own window. Same result for blobs of more than a few pixels at a
   /// quarter of the cost; a blob no sample hits (under ~2 px across) is missed.
   bool coarse_to_fine = true;
+  /// With a marker size map: a red blob of at least this many times one marker's expected area
+  /// at its place is two markers that touch or overlap in the image, and is split in two.
+  double split_area_factor = 1.35;
 };
 
 /// Finds markers, goal and robots in BGR frames. Keeps scratch buffers: one per thread.
@@ -59,6 +65,9 @@ class Detector {
   Detections detect(const cv::Mat& bgr, std::uint32_t seq = 0, double stamp_s = 0.0);
 
   const sim::ObserverConfig& config() const { return config_; }
+
+  /// How large one marker looks across the image; an empty map (the default) never splits.
+  void set_marker_sizes(MarkerSizeMap sizes) { sizes_ = std::move(sizes); }
 
  private:
   /// Up to 8 colour classes tested in one pass: bit k of h[H] & s[S] & v[V] = class k.
@@ -74,6 +83,8 @@ class Detector {
   void add_fragments(const cv::Mat& mask, cv::Point offset, std::vector<Fragment>& out);
   std::vector<Fragment> fragments_of(const cv::Mat& bgr, int cls);
   std::vector<Blob> merge(std::vector<Fragment> frags) const;
+  void split_merged(const cv::Mat& bgr, std::vector<Blob>& red, bool& split);
+  void label_markers(const std::vector<Blob>& red, Detections& d);
 
   sim::ObserverConfig config_;
   DetectorOptions options_;
@@ -82,7 +93,15 @@ class Detector {
   cv::Mat small_, hsv_, mask_, roi_hsv_, roi_bits_;
   std::vector<cv::Mat> bits_;  ///< per group, for the current frame
   std::vector<std::vector<cv::Point>> contours_;
+  MarkerSizeMap sizes_;
+  std::array<bool, 2> seen_{};          ///< marker A, B seen in some earlier frame
+  std::array<cv::Point2d, 2> last_px_;  ///< where A and B were last seen
 };
+
+/// Splits one red blob that holds two markers along its principal axis. `expected_area_px2` is
+/// one marker's area there; each half's centre is where a marker of that size would have to
+/// stand for the blob to look as it does. `mask` is 0/non-zero over `blob.bbox`.
+std::array<Blob, 2> split_blob(const cv::Mat& mask, const Blob& blob, double expected_area_px2);
 
 /// Pixel mask of an HSV range (hue wraps around 0 when h_min > h_max): cv::inRange semantics.
 void hsv_mask(const cv::Mat& hsv, const sim::HsvRange& range, cv::Mat& mask, cv::Mat& scratch);

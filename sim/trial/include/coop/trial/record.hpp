@@ -47,8 +47,12 @@ struct TrialRecord {
   /// Transitions into each behaviour (all robots), indexed by BehaviorState.
   std::array<int, kBehaviorStateCount> transitions_into{};
   int transitions_total = 0;
-  int observer_frames = 0;             ///< frames run through the pipeline
-  double observer_valid_fraction = 0;  ///< of those, frames with both markers and the goal
+  int observer_frames = 0;               ///< frames run through the pipeline
+  double observer_valid_fraction = 0;    ///< of those, frames with both markers and the goal
+  double markers_valid_fraction = 0;     ///< of those, frames with both box markers
+  double longest_markers_invalid_s = 0;  ///< longest stretch without both markers, seconds
+  double box_moved_m = 0;                ///< ground truth: box centroid, start to end, metres
+  double box_turned_deg = 0;             ///< ground truth: |box heading change|, start to end
   int placement_attempts = 0;
   sim::Pose2 start_box, start_goal;  ///< the drawn placement
   /// Sizes for drawing the plots without the scenario file: arena (width, length), box

@@ -35,6 +35,11 @@ struct ScenarioSummary {
   double transitions_mean = kNaN;
   double wall_time_mean_s = kNaN;
   double sim_time_mean_s = kNaN;
+  /// Over all non-error trials: frames with both markers valid (fraction), the longest stretch
+  /// without them (s), and how far the box moved (m) and turned (deg), start to end.
+  Stat markers_valid, longest_invalid_s, box_moved_m, box_turned_deg;
+  double worst_markers_valid = kNaN;  ///< the lowest fraction of any trial
+  double worst_longest_invalid_s = kNaN;
 };
 
 /// Groups records by scenario (in order of first appearance) and summarises each.

@@ -2,11 +2,21 @@
 // thesis did) and once from the physics' ground truth.
 #pragma once
 
+#include "coop/observer/calibration.hpp"
+#include "coop/observer/marker_size.hpp"
 #include "coop/sim/render/camera_model.hpp"
 #include "coop/sim/scenario.hpp"
 #include "coop/trial/record.hpp"
 
 namespace coop::trial {
+
+/// The simulated camera's exact model as a calibration (what a perfect checkerboard run gives).
+observer::CameraCalibration calibration_of(const sim::render::CameraModel& camera);
+
+/// How large one of the scenario's box markers looks across the Observer's image, from the
+/// camera's calibration: what the Observer needs to split two markers that merged in the image.
+observer::MarkerSizeMap marker_size_map(const sim::Scenario& scenario,
+                                        const sim::render::CameraModel& camera);
 
 struct TrialMetrics {
   MetricSet observer;
