@@ -6,3 +6,4 @@ behavior:
 
 experiment:
   name: study_dtau20
+  trials: 20  # per arm (issue 12: 20 trials per arm on two seed sets)

@@ -8,3 +8,4 @@ behavior:
 
 experiment:
   name: study_t46
+  trials: 20  # per arm (issue 12: 20 trials per arm on two seed sets)

@@ -67,6 +67,15 @@ bool robot_on_wrong_side(const ObserverPoints& points, const PixelPoint& robot, 
   return distance_px(robot, points.goal) < distance_px(box_centroid(points), points.goal);
 }
 
+bool docked_on_goal_side(const ObserverPoints& points, const PixelPoint& robot, double margin_px) {
+  const double axis_px = distance_px(points.marker_a, points.marker_b);
+  if (!(axis_px > 0.0)) return false;
+  const double goal_off = cross_px2(points.marker_a, points.marker_b, points.goal) / axis_px;
+  const double robot_off = cross_px2(points.marker_a, points.marker_b, robot) / axis_px;
+  return std::fabs(goal_off) > margin_px && std::fabs(robot_off) > margin_px &&
+         goal_off * robot_off > 0.0;
+}
+
 double image_angle_rad(const PixelPoint& from, const PixelPoint& to) {
   return std::atan2(to.y_px - from.y_px, to.x_px - from.x_px);
 }

@@ -91,6 +91,12 @@ void Controller::tick_ready(double now_s) {
     if (now_s >= state_deadline_s_) enter(BehaviorState::kBackoff, "no Observer points", now_s);
     return;
   }
+  // The thesis's wrong-side rule, once more now that the robot touches a face: one that slid
+  // round the box's end onto the goal side would push the box away from the goal.
+  if (self_.valid && docked_on_goal_side(points_, self_, params_.wrong_side_margin_px)) {
+    enter(BehaviorState::kGoAround, "docked on the goal side", now_s);
+    return;
+  }
   if (box_.delta_px <= params_.d1d2_threshold_px) {
     enter(BehaviorState::kCooperativePush, "delta <= threshold", now_s);
   } else {

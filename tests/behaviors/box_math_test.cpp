@@ -48,6 +48,19 @@ TEST(BoxMath, WrongSideByTheBoxAxis) {
   EXPECT_FALSE(robot_on_wrong_side(q, PixelPoint{300, 320, true}, 10.0));
 }
 
+TEST(BoxMath, DockedOnTheGoalSideWhereverAlongTheBox) {
+  // Box along x at y = 300, goal above: a robot docked on the upper face is on the goal side,
+  // also past a marker (slid round the end onto that face); one on an end face or below is not.
+  const ObserverPoints p = mock::make_points(400, 300, 600, 300, 500, 100, 1, 0.0);
+  EXPECT_TRUE(docked_on_goal_side(p, PixelPoint{450, 270, true}, 10.0));
+  EXPECT_TRUE(docked_on_goal_side(p, PixelPoint{640, 270, true}, 10.0));
+  EXPECT_FALSE(docked_on_goal_side(p, PixelPoint{640, 295, true}, 10.0));
+  EXPECT_FALSE(docked_on_goal_side(p, PixelPoint{450, 330, true}, 10.0));
+  // The box points at the goal: no goal side.
+  const ObserverPoints q = mock::make_points(400, 300, 600, 300, 900, 305, 1, 0.0);
+  EXPECT_FALSE(docked_on_goal_side(q, PixelPoint{500, 330, true}, 10.0));
+}
+
 TEST(BoxMath, Angles) {
   EXPECT_NEAR(image_angle_rad(PixelPoint{0, 0, true}, PixelPoint{0, 10, true}), kPi / 2, 1e-12);
   EXPECT_NEAR(wrap_angle_rad(3 * kPi / 2), -kPi / 2, 1e-12);

@@ -185,6 +185,27 @@ TEST(ReadyToPush, InvalidObserverPointsWait) {
   EXPECT_EQ(rig.state(), BehaviorState::kCooperativePush);  // Δ = 0 with the rig's points
 }
 
+TEST(ReadyToPush, DockedOnTheGoalSideGoesAround) {
+  // The rig's box lies along x at y = 300 with the goal above; the robot's top LED is on the
+  // upper (goal) face, past marker B: it slid round the box's end and would push it backwards.
+  Rig rig;
+  test::set_docked(rig.robot);
+  rig.robot.observer().robots.push_back(RobotPoint{1, PixelPoint{640, 270, true}});
+  rig.start(BehaviorState::kReadyToPush);
+  rig.tick();
+  EXPECT_EQ(rig.state(), BehaviorState::kGoAround);
+  EXPECT_EQ(rig.last_transition().stimulus, "docked on the goal side");
+}
+
+TEST(ReadyToPush, DockedBehindTheBoxPushes) {
+  Rig rig;
+  test::set_docked(rig.robot);
+  rig.robot.observer().robots.push_back(RobotPoint{1, PixelPoint{450, 330, true}});
+  rig.start(BehaviorState::kReadyToPush);
+  rig.tick();
+  EXPECT_EQ(rig.state(), BehaviorState::kCooperativePush);
+}
+
 TEST(ReadyToPush, NotDockedRepositions) {
   Rig rig;
   rig.robot.set_front_ir(500, 700, 300);

@@ -47,8 +47,11 @@ TEST(Stop, DockedOnTheCorrectSideOnly) {
   const double up = M_PI / 2;
   EXPECT_TRUE(robot_docked_correct_side(sc, snapshot_with_robot(1.9, behind, up, true), 0));
   EXPECT_TRUE(robot_docked_correct_side(sc, snapshot_with_robot(1.6, behind, up + 0.4, true), 0));
-  // Not touching, facing away, too skewed, on the goal's side, past the end of the box.
-  EXPECT_FALSE(robot_docked_correct_side(sc, snapshot_with_robot(1.9, behind, up, false), 0));
+  // Docked by its IR a few centimetres off the face, as REPOSITION leaves it: docked.
+  EXPECT_TRUE(robot_docked_correct_side(sc, snapshot_with_robot(1.9, behind - 0.03, up, false), 0));
+  // Too far off the face, facing away, too skewed, on the goal's side, past the end of the box.
+  EXPECT_FALSE(robot_docked_correct_side(
+      sc, snapshot_with_robot(1.9, behind - kDockedGapM - 0.01, up, false), 0));
   EXPECT_FALSE(robot_docked_correct_side(sc, snapshot_with_robot(1.9, behind, -up, true), 0));
   EXPECT_FALSE(robot_docked_correct_side(sc, snapshot_with_robot(1.9, behind, up + 0.7, true), 0));
   EXPECT_FALSE(robot_docked_correct_side(sc, snapshot_with_robot(1.9, 2.0 - behind, -up, true), 0));

@@ -16,14 +16,16 @@ bool centroid_within_px(const ObserverPoints& p, double within_px) {
 
 bool robot_docked_correct_side(const sim::Scenario& sc, const sim::WorldSnapshot& snap, int index) {
   const sim::RobotSnapshot& r = snap.robots.at(static_cast<std::size_t>(index));
-  if (!r.touching_box) return false;
   const sim::Pose2& box = snap.box.pose;
   const sim::Vec2 n = away_from_goal_normal(box, snap.goal);
   const double dx = r.pose.x - box.x, dy = r.pose.y - box.y;
   // Beside the long side: the centre's projection on the box axis lies within the box.
   const double along = dx * std::cos(box.theta) + dy * std::sin(box.theta);
   if (std::abs(along) > sc.box.length_m / 2) return false;
-  if (dx * n.x + dy * n.y <= 0) return false;  // on the goal's side
+  const double off = dx * n.x + dy * n.y;  // centre's distance from the axis, away from the goal
+  if (off <= 0) return false;              // on the goal's side
+  const double gap = off - sc.box.width_m / 2 - sc.robot_model.body_radius_m;
+  if (!r.touching_box && gap > kDockedGapM) return false;
   // Facing the box: heading against the inward normal −n.
   const double want = std::atan2(-n.y, -n.x);
   const double err = std::remainder(r.pose.theta - want, 2 * M_PI);

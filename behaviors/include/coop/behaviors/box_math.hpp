@@ -39,6 +39,12 @@ PixelPoint find_robot_point(const ObserverPoints& points, int robot_id);
 /// is nearer the goal than the box centroid is". Needs the markers, the goal and `robot` valid.
 bool robot_on_wrong_side(const ObserverPoints& points, const PixelPoint& robot, double margin_px);
 
+/// For a robot already docked at the box: it is on the goal's side of the box's long axis, more
+/// than `margin_px` off it (docked on the goal-side face, not on an end face), wherever along
+/// the box it stands. False when the goal lies within `margin_px` of the axis. Needs the markers,
+/// the goal and `robot` valid.
+bool docked_on_goal_side(const ObserverPoints& points, const PixelPoint& robot, double margin_px);
+
 /// Angle of a pixel displacement, radians, atan2(dy, dx) in image axes (x right, y down).
 double image_angle_rad(const PixelPoint& from, const PixelPoint& to);
 

@@ -19,8 +19,8 @@ struct StopCheck {
 bool centroid_within_px(const ObserverPoints& points, double within_px);
 
 /// Robot `index` is docked at the box on the side away from the goal, facing it (ground truth):
-/// touching the box, beside its long side, heading within kDockedFacingToleranceRad of the
-/// inward normal.
+/// its body within kDockedGapM of the long face (touching or not: the thesis's robot docks on
+/// its IR), beside it, heading within kDockedFacingToleranceRad of the inward normal.
 bool robot_docked_correct_side(const sim::Scenario& scenario, const sim::WorldSnapshot& snapshot,
                                int index);
 

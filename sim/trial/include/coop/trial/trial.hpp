@@ -20,9 +20,12 @@ namespace coop::trial {
 /// millimetres to contact and squares up, then hands over to READY TO PUSH.
 constexpr BehaviorState kDockedInitialState = BehaviorState::kReposition;
 
-/// Exp E's "docked on the correct side": touching the box, centre beside its long side (not
-/// past an end), on the side away from the goal, heading within this angle of the box normal.
+/// Exp E's "docked on the correct side": within kDockedGapM of the box's long face (as close as
+/// REPOSITION brings a robot before READY TO PUSH: front IR above MAX_IR_THRESHOLD), centre
+/// beside that face (not past an end), on the side away from the goal, heading within this angle
+/// of the box normal.
 constexpr double kDockedFacingToleranceRad = 0.5236;  // 30°
+constexpr double kDockedGapM = 0.04;
 
 struct TrialOptions {
   int trial = 0;                           ///< trial index; the trial seed is base + index
