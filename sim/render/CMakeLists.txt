@@ -13,6 +13,7 @@ add_library(coop_render STATIC
   src/mesh_builder.cpp
   src/scene_meshes.cpp
   src/lens.cpp
+  src/eye_lens.cpp
   src/overhead_region.cpp
   src/scene_renderer.cpp
   src/time_lapse.cpp

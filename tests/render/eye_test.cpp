@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include "coop/sim/geometry.hpp"
+#include "coop/sim/render/eye_lens.hpp"
 #include "render_fixture.hpp"
 
 namespace coop::sim::render::test {
@@ -134,6 +135,44 @@ TEST(Eye, BlockedByARobotAWallTheGoalAndACube) {
   s.robots[0].pose = Pose2{tip + sc.robot_model.body_radius_m + 0.004, s.box.pose.y, deg(180)};
   EXPECT_TRUE(cubes.eye_blocked(s, 0));
   EXPECT_FALSE(r.eye_blocked(s, 0));  // without the cubes the box end is 11 cm away
+}
+
+}  // namespace
+}  // namespace coop::sim::render::test
+
+namespace coop::sim::render::test {
+namespace {
+
+// The Khepera IV's wide-angle lens (131° across, equisolid): the goal 55° off the heading, which
+// a 94° pinhole cannot see, lands where r = 2f·sin(θ/2) puts it.
+TEST(Eye, WideLensSeesWhatThePinholeCannotWhereTheLensSays) {
+  Scenario sc = arena1();
+  WorldSnapshot s = snapshot_of(sc);
+  s.box.pose = Pose2{0.5, 2.5, 0.0};  // out of the line of sight
+  s.robots[1].pose = Pose2{3.3, 0.3, 0.0};
+  const double bearing = std::atan2(s.goal.y - 1.2, s.goal.x - 1.70);
+  for (double off_deg : {-55.0, 55.0, 20.0}) {
+    SCOPED_TRACE("goal " + std::to_string(off_deg) + " deg off the heading");
+    s.robots[0].pose = Pose2{1.70, 1.2, bearing - deg(off_deg)};
+    sc.eye.lens = EyeLens::kPinhole;
+    sc.eye.hfov_rad = deg(94.0);
+    SceneRenderer pinhole(context(), sc);
+    const int seen_pinhole = count(goal_green(eye_bgr(pinhole.render_eye(s, 0))));
+    EXPECT_EQ(seen_pinhole > 0, std::abs(off_deg) < 40.0);
+
+    sc.eye.lens = EyeLens::kEquisolid;
+    sc.eye.hfov_rad = deg(131.0);
+    SceneRenderer wide(context(), sc);
+    const EyeLensMap lens(sc.eye);
+    EXPECT_NEAR(lens.focal_px(), 88.7, 0.5);  // the sensor's focal length at the centre
+    const CameraModel cam = wide.eye_model(s, 0);
+    const Vec3 goal = goal_top_centre(sc.goal, s.goal);
+    const cv::Point2d expected = lens.project(cam.to_camera(Vec3{goal.x, goal.y, 0.5 * goal.z}));
+    const std::vector<Blob> found = blobs(goal_green(eye_bgr(wide.render_eye(s, 0))), 4.0);
+    ASSERT_FALSE(found.empty());
+    EXPECT_NEAR(found[0].centre.x, expected.x, 3.0);
+    EXPECT_NEAR(found[0].centre.y, expected.y, 3.0);
+  }
 }
 
 }  // namespace

@@ -1,5 +1,7 @@
 #include "coop/sim/render/camera_model.hpp"
 
+#include "coop/sim/render/eye_lens.hpp"
+
 #include <array>
 
 #include <cmath>
@@ -73,10 +75,11 @@ Vec3 eye_position(const EyeCameraConfig& eye, const RobotModel& model, const Pos
 CameraModel eye_camera_model(const EyeCameraConfig& eye, const RobotModel& model,
                              const Pose2& robot_pose) {
   CameraModel cam;
-  cam.width_px = eye.width_px;
-  cam.height_px = eye.height_px;
-  const double f = 0.5 * eye.width_px / std::tan(0.5 * eye.hfov_rad);
-  cam.K = cv::Matx33d(f, 0.0, 0.5 * (eye.width_px - 1), 0.0, f, 0.5 * (eye.height_px - 1), 0.0, 0.0,
+  const EyeSource src = eye_source(eye);
+  cam.width_px = src.size.width;
+  cam.height_px = src.size.height;
+  const double f = src.focal_px;
+  cam.K = cv::Matx33d(f, 0.0, 0.5 * (cam.width_px - 1), 0.0, f, 0.5 * (cam.height_px - 1), 0.0, 0.0,
                       1.0);
   const double c = std::cos(robot_pose.theta), s = std::sin(robot_pose.theta);
   // x right, y down, z forward; level with the floor.

@@ -1,5 +1,7 @@
 #include "coop/sim/render/scene_renderer.hpp"
 
+#include "coop/sim/render/eye_lens.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
@@ -85,7 +87,9 @@ struct SceneRenderer::Impl {
   std::unique_ptr<SensorNoise> noise_field;  // also built on first use
   std::uint64_t noise_seed;
   RenderTarget overhead_target;
+  EyeLensMap eye_lens;                    // the eyes' lens: source pinhole → eye image
   std::vector<RenderTarget> eye_targets;  // one per robot, created on first use
+  cv::Mat eye_source_rgba, eye_rgba;
   std::vector<std::uint32_t> eye_seq;
   std::vector<Checkerboard> boards;
   std::vector<FloorPatch> patches;
@@ -115,7 +119,8 @@ struct SceneRenderer::Impl {
       : gl(context.impl()),
         scenario(sc),
         overhead(overhead_camera_model(sc.overhead)),
-        noise_seed(seed) {
+        noise_seed(seed),
+        eye_lens(sc.eye) {
     gl.make_current();
     solids = Mesh(build_static_solids(sc).vertices());
     const MeshBuilder box_solid = build_box(sc.box), box_marks = build_box_patches(sc.box);
@@ -346,7 +351,8 @@ struct SceneRenderer::Impl {
       eye_seq.resize(i + 1, 0);
     }
     RenderTarget& t = eye_targets[i];
-    if (t.width() == 0) t = RenderTarget(scenario.eye.width_px, scenario.eye.height_px);
+    if (t.width() == 0)
+      t = RenderTarget(eye_lens.source_size().width, eye_lens.source_size().height);
     return t;
   }
 };
@@ -476,13 +482,18 @@ void SceneRenderer::render_eye(const WorldSnapshot& snap, int robot_index, Image
   target.bind();
   const CameraModel cam = eye_model(snap, robot_index);
   const cv::Matx44d vp =
-      projection(cam.K, eye.width_px, eye.height_px, cam.near_m, cam.far_m) * view(cam);
+      projection(cam.K, cam.width_px, cam.height_px, cam.near_m, cam.far_m) * view(cam);
   // The robot's own body is behind the lens plane, so drawing all robots is correct.
   m.draw(vp, snap, true, true);
-  cv::Mat rgba(eye.height_px, eye.width_px, CV_8UC4);
-  target.read_rgba(rgba.data);
+  m.eye_source_rgba.create(cam.height_px, cam.width_px, CV_8UC4);
+  target.read_rgba(m.eye_source_rgba.data);
   cv::Mat rgb(eye.height_px, eye.width_px, CV_8UC3, out.rgb.data());
-  cv::cvtColor(rgba, rgb, cv::COLOR_RGBA2RGB);
+  if (m.eye_lens.pinhole()) {
+    cv::cvtColor(m.eye_source_rgba, rgb, cv::COLOR_RGBA2RGB);
+    return;
+  }
+  m.eye_lens.apply(m.eye_source_rgba, m.eye_rgba);
+  cv::cvtColor(m.eye_rgba, rgb, cv::COLOR_RGBA2RGB);
 }
 
 ImageRgb SceneRenderer::render_eye(const WorldSnapshot& snapshot, int robot_index) {

@@ -91,6 +91,9 @@ void read_eye(MapReader& top, EyeCameraConfig& eye) {
   r.integer("width_px", eye.width_px, kResolution);
   r.integer("height_px", eye.height_px, kResolution);
   r.angle_deg("hfov_deg", eye.hfov_rad, kFovDeg);
+  int lens = static_cast<int>(eye.lens);
+  r.choice("lens", {"pinhole", "equisolid"}, lens);
+  eye.lens = static_cast<EyeLens>(lens);
   r.number("height_m", eye.height_m, Bounds::non_negative("m"));
   r.number("near_m", eye.near_m, Bounds::open(0.0, 1.0, "m"));
   r.number("rate_hz", eye.rate_hz, Bounds::open(0.0, 1000.0, "Hz"));

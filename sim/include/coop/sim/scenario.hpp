@@ -145,10 +145,17 @@ struct OverheadCameraConfig {
 };
 
 /// A robot's front camera (Khepera IV MT9V034 at 192×144).
+/// How the eye's lens maps a ray's angle θ off the axis to the image radius r.
+enum class EyeLens {
+  kPinhole,    ///< r = f·tan θ
+  kEquisolid,  ///< r = 2f·sin(θ/2): a wide-angle lens; the full width spans hfov
+};
+
 struct EyeCameraConfig {
   int width_px = 192;
   int height_px = 144;
   double hfov_rad = 1.6406;  ///< 94°: the pinhole figure from the sensor size
+  EyeLens lens = EyeLens::kPinhole;
   double height_m = 0.025;
   double near_m = 0.012;
   double rate_hz = 10.0;

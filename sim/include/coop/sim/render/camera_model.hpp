@@ -43,7 +43,9 @@ CameraModel overhead_camera_model(const OverheadCameraConfig& config);
 /// eye.height_m above the floor, looking forward, level.
 Vec3 eye_position(const EyeCameraConfig& eye, const RobotModel& model, const Pose2& robot_pose);
 
-/// A robot's eye: square pixels, fx from eye.hfov_rad, centred, no distortion.
+/// The pinhole a robot's eye is drawn through: square pixels, centred, no distortion; for a
+/// pinhole lens the eye image itself (fx from eye.hfov_rad), for a wide-angle lens the wider
+/// source that EyeLensMap remaps (eye_lens.hpp).
 CameraModel eye_camera_model(const EyeCameraConfig& eye, const RobotModel& model,
                              const Pose2& robot_pose);
 

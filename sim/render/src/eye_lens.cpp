@@ -1,0 +1,72 @@
+#include "coop/sim/render/eye_lens.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include <opencv2/imgproc.hpp>
+
+namespace coop::sim::render {
+namespace {
+
+/// Angle off the axis of the ray through image radius r, equisolid lens of focal length f.
+double equisolid_theta(double r, double f) {
+  return 2.0 * std::asin(std::min(r / (2.0 * f), 1.0));
+}
+
+double lens_focal_px(const EyeCameraConfig& eye) {
+  return eye.lens == EyeLens::kPinhole ? 0.5 * eye.width_px / std::tan(0.5 * eye.hfov_rad)
+                                       : 0.5 * eye.width_px / (2.0 * std::sin(0.25 * eye.hfov_rad));
+}
+
+}  // namespace
+
+EyeSource eye_source(const EyeCameraConfig& eye) {
+  const double f = lens_focal_px(eye);
+  if (eye.lens == EyeLens::kPinhole) return {cv::Size(eye.width_px, eye.height_px), f};
+  // The source reaches the middle of each edge (the centre keeps its resolution); the corners
+  // lie beyond any sane pinhole.
+  const double tx = std::tan(equisolid_theta(0.5 * eye.width_px, f));
+  const double ty = std::tan(equisolid_theta(0.5 * eye.height_px, f));
+  return {cv::Size(2 * static_cast<int>(std::ceil(f * tx)) + 2,
+                   2 * static_cast<int>(std::ceil(f * ty)) + 2),
+          f};
+}
+
+EyeLensMap::EyeLensMap(const EyeCameraConfig& eye)
+    : eye_(eye), f_(lens_focal_px(eye)), source_(eye_source(eye)) {
+  if (pinhole()) return;
+  const double cx = 0.5 * (eye.width_px - 1), cy = 0.5 * (eye.height_px - 1);
+  const double fs = source_.focal_px;
+  const double scx = 0.5 * (source_.size.width - 1), scy = 0.5 * (source_.size.height - 1);
+  cv::Mat mx(eye.height_px, eye.width_px, CV_32F), my(eye.height_px, eye.width_px, CV_32F);
+  for (int v = 0; v < eye.height_px; ++v) {
+    for (int u = 0; u < eye.width_px; ++u) {
+      const double dx = u - cx, dy = v - cy, r = std::hypot(dx, dy);
+      // tan θ / r: the source's scale along this radius (1/f at the centre).
+      const double k = r > 1e-9 ? std::tan(std::min(equisolid_theta(r, f_), 1.55)) / r : 1.0 / f_;
+      mx.at<float>(v, u) = static_cast<float>(scx + fs * k * dx);
+      my.at<float>(v, u) = static_cast<float>(scy + fs * k * dy);
+    }
+  }
+  cv::convertMaps(mx, my, map1_, map2_, CV_16SC2);
+}
+
+void EyeLensMap::apply(const cv::Mat& source_rgba, cv::Mat& eye_rgba) const {
+  if (pinhole()) {
+    source_rgba.copyTo(eye_rgba);
+    return;
+  }
+  cv::remap(source_rgba, eye_rgba, map1_, map2_, cv::INTER_LINEAR, cv::BORDER_REPLICATE);
+}
+
+cv::Point2d EyeLensMap::project(const cv::Vec3d& ray) const {
+  const double cx = 0.5 * (eye_.width_px - 1), cy = 0.5 * (eye_.height_px - 1);
+  const double side = std::hypot(ray[0], ray[1]);
+  if (pinhole()) return {cx + f_ * ray[0] / ray[2], cy + f_ * ray[1] / ray[2]};
+  if (side < 1e-12) return {cx, cy};
+  const double theta = std::atan2(side, ray[2]);
+  const double r = 2.0 * f_ * std::sin(0.5 * theta);
+  return {cx + r * ray[0] / side, cy + r * ray[1] / side};
+}
+
+}  // namespace coop::sim::render
