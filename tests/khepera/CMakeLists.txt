@@ -3,7 +3,7 @@
 if(NOT TARGET coop_platform_khepera OR NOT TARGET coop_fake_libkhepera)
   return()
 endif()
-coop_add_test(khepera_tests SOURCES khepera_robot_test.cpp LIBS coop::platform_khepera
+coop_add_test(khepera_tests SOURCES khepera_robot_test.cpp khepera_faults_test.cpp LIBS coop::platform_khepera
               coop_fake_libkhepera)
 coop_robot_side(khepera_tests)
 

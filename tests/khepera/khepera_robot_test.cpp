@@ -11,6 +11,7 @@
 #include "coop/khepera/stop_signal.hpp"
 #include "coop/platform/units.hpp"
 #include "fake_control.hpp"
+#include "fake_faults.hpp"
 
 namespace coop {
 namespace khepera {
@@ -18,6 +19,7 @@ namespace {
 
 using fake_khepera::calls;
 using fake_khepera::calls_starting;
+using fake_khepera::Fn;
 
 class KheperaRobotTest : public ::testing::Test {
  protected:
@@ -60,13 +62,13 @@ TEST_F(KheperaRobotTest, InitOpensDsPicInSpeedProfileModeAndStartsCamera) {
 }
 
 TEST_F(KheperaRobotTest, InitFailuresThrow) {
-  fake_khepera::script().init_result = -1;
+  fake_khepera::fail(Fn::kh4_init, -1);
   EXPECT_THROW(KheperaRobot(KheperaConfig(), clock()), KheperaError);
   fake_khepera::reset();
-  fake_khepera::script().open_fails = true;
+  fake_khepera::fail(Fn::knet_open, 1);
   EXPECT_THROW(KheperaRobot(KheperaConfig(), clock()), KheperaError);
   fake_khepera::reset();
-  fake_khepera::script().camera_init_result = -4;
+  fake_khepera::fail(Fn::kb_camera_init, -4);
   EXPECT_THROW(KheperaRobot(KheperaConfig(), clock()), KheperaError);
   // A camera failure still leaves the robot stopped and the dsPIC closed.
   EXPECT_EQ(calls_starting("kh4_set_speed").back(), "kh4_set_speed(0,0)");
@@ -155,7 +157,7 @@ TEST_F(KheperaRobotTest, CameraAcceptsAdjustedSizes) {
   const unsigned sizes[4][2] = {{0, 0}, {200, 144}, {192, 150}, {200, 150}};
   for (int code = 1; code <= 3; ++code) {
     fake_khepera::reset();
-    fake_khepera::script().camera_init_result = code;
+    fake_khepera::fail(Fn::kb_camera_init, code);
     fake_khepera::script().camera_width = sizes[code][0];
     fake_khepera::script().camera_height = sizes[code][1];
     KheperaRobot robot(KheperaConfig(), clock());

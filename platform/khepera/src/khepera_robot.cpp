@@ -4,7 +4,9 @@
 
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <cstring>
+#include <vector>
 
 #include "coop/platform/units.hpp"
 
@@ -44,18 +46,104 @@ int led_level_from_8bit(std::uint8_t value) {
   return (value * 63 + 127) / 255;
 }
 
-KheperaRobot::KheperaRobot(const KheperaConfig& config, Clock clock)
-    : config_(config), clock_(std::move(clock)) {
-  if (kh4_init(0, NULL) != 0) throw KheperaError("kh4_init failed: is this a Khepera IV?");
+std::string kh4_error_name(int code) {
+  const char* what = nullptr;
+  switch (code) {
+    case 55:
+      what = "KB_ERROR_KH4RCVERR: I2C read from the dsPIC failed";
+      break;
+    case 56:
+      what = "KB_ERROR_KH4SENERR: I2C write to the dsPIC failed";
+      break;
+    case 58:
+      what = "KB_ERROR_KH4KBNOTINIT: no dsPIC handle";
+      break;
+    case -1:
+      what = "failed";
+      break;
+    default:
+      what = code < 0 ? std::strerror(-code) : "unknown libkhepera error";
+      break;
+  }
+  return std::to_string(code) + " (" + what + ")";
+}
+
+std::string camera_init_code_name(int code) {
+  static const char* const kTeam[] = {"ok",
+                                      "not a V4L2 device (VIDIOC_QUERYCAP: EINVAL)",
+                                      "not a video capture device",
+                                      "no streaming I/O (capabilities)",
+                                      "cannot open /dev/video6",
+                                      "cannot run media-pipes.sh",
+                                      "media-pipes.sh failed",
+                                      "cannot run media-formats.sh",
+                                      "media-formats.sh failed"};
+  static const char* const adjusted[] = {"", "width adjusted", "height adjusted",
+                                         "width and height adjusted"};
+  const char* what;
+  if (code >= 0 && code <= 3) {
+    what = code == 0 ? kTeam[0] : adjusted[code];
+  } else if (code < 0 && code >= -8) {
+    what = kTeam[-code];
+  } else if (code < 0) {
+    what = std::strerror(-code);  // a V4L2 ioctl's -errno
+  } else {
+    what = "unknown kb_camera_init result";
+  }
+  return std::to_string(code) + " (" + what + ")";
+}
+
+// The capture thread's state. Shared so that a thread left blocked in kb_frameRead at shutdown
+// touches only this, never the destroyed robot.
+struct KheperaRobot::Capture {
+  Clock clock;
+  std::mutex mutex;
+  std::condition_variable finished_cv;
+  bool quit = false;       // guarded by mutex
+  bool finished = false;   // guarded by mutex
+  ImageRgb back;           // guarded by mutex
+  long read_failures = 0;  // guarded by mutex
+};
+
+// kb_frameRead waits for three frames (about 190 ms at 16 fps) and can block forever on a
+// stalled sensor: it runs here, never in the tick.
+void KheperaRobot::capture_loop(std::shared_ptr<Capture> c, std::size_t bytes) {
+  std::vector<std::uint8_t> buf(bytes);
+  std::unique_lock<std::mutex> lock(c->mutex);
+  while (!c->quit) {
+    lock.unlock();
+    const int rc = kb_frameRead(buf.data());
+    lock.lock();
+    if (c->quit) break;  // left behind at shutdown: touch nothing of the robot's any more
+    if (rc != 0) {
+      ++c->read_failures;
+      lock.unlock();
+      std::this_thread::sleep_for(std::chrono::milliseconds(10));  // no busy loop on a bad camera
+      lock.lock();
+      continue;
+    }
+    lock.unlock();
+    const double t = c->clock();  // the last of the three frames was exposed just now
+    lock.lock();
+    c->back.rgb.swap(buf);
+    c->back.stamp_s = t;
+    ++c->back.seq;
+    buf.resize(bytes);
+  }
+  c->finished = true;
+  c->finished_cv.notify_all();
+}
+
+KheperaRobot::KheperaRobot(const KheperaConfig& config, Clock clock, LogSink log)
+    : config_(config), clock_(std::move(clock)), log_(std::move(log)) {
+  const int rc = kh4_init(0, NULL);
+  if (rc != 0) {
+    throw KheperaError("kh4_init failed with " + kh4_error_name(rc) + ": is this a Khepera IV?");
+  }
   dev_ = knet_open("Khepera4:dsPic", KNET_BUS_I2C, 0, NULL);
   if (dev_ == NULL) throw KheperaError("knet_open(\"Khepera4:dsPic\") failed");
   try {
-    if (kh4_SetSpeedProfile(as_char(config_.acc_inc), as_char(config_.acc_div),
-                            as_char(config_.min_speed_acc), as_char(config_.min_speed_dec),
-                            config_.max_speed_units, dev_) < 0 ||
-        kh4_SetMode(kh4RegSpeedProfile, dev_) < 0) {
-      throw KheperaError("cannot configure the speed profile on the dsPIC");
-    }
+    configure_dspic();
     if (config_.use_camera) open_camera();
   } catch (...) {
     safe_stop();
@@ -71,57 +159,107 @@ KheperaRobot::~KheperaRobot() {
   knet_close(dev_);
 }
 
+void KheperaRobot::configure_dspic() {
+  int rc = kh4_SetSpeedProfile(as_char(config_.acc_inc), as_char(config_.acc_div),
+                               as_char(config_.min_speed_acc), as_char(config_.min_speed_dec),
+                               config_.max_speed_units, dev_);
+  if (rc != 0) throw KheperaError("kh4_SetSpeedProfile failed with " + kh4_error_name(rc));
+  rc = kh4_SetMode(kh4RegSpeedProfile, dev_);
+  if (rc != 0) {
+    throw KheperaError("kh4_SetMode(kh4RegSpeedProfile) failed with " + kh4_error_name(rc));
+  }
+}
+
 void KheperaRobot::open_camera() {
   unsigned w = config_.camera_width_px, h = config_.camera_height_px;
   camera_code_ = kb_camera_init(&w, &h);
-  if (camera_code_ < 0) {
-    throw KheperaError("kb_camera_init failed with code " + std::to_string(camera_code_));
+  if (camera_code_ < 0 || camera_code_ > 3) {
+    // K-Team's release is safe after a failed init (it closes whatever it opened).
+    kb_camera_release();
+    throw KheperaError("kb_camera_init failed with " + camera_init_code_name(camera_code_));
   }
   // 1–3: libkhepera adjusted the width, the height or both; w and h hold what it chose.
-  back_.width_px = front_.width_px = static_cast<int>(w);
-  back_.height_px = front_.height_px = static_cast<int>(h);
-  back_.rgb.assign(std::size_t(w) * h * 3, 0);
-  front_.rgb = back_.rgb;
+  capture_ = std::make_shared<Capture>();
+  capture_->clock = clock_;
+  capture_->back.width_px = front_.width_px = static_cast<int>(w);
+  capture_->back.height_px = front_.height_px = static_cast<int>(h);
+  const std::size_t bytes = std::size_t(w) * h * 3;
+  capture_->back.rgb.assign(bytes, 0);
+  front_.rgb = capture_->back.rgb;
+  // Until the first frame arrives its age counts from now.
+  capture_->back.stamp_s = front_.stamp_s = clock_();
   camera_open_ = true;
-  if (kb_captureStart() < 0) throw KheperaError("kb_captureStart failed");
-  capturing_ = true;
-  capture_thread_ = std::thread(&KheperaRobot::capture_loop, this);
-}
-
-// kb_frameRead waits for the sensor (about 60 ms at 16 fps): it runs here, never in the tick.
-void KheperaRobot::capture_loop() {
-  std::vector<std::uint8_t> buf(back_.rgb.size());
-  while (capturing_) {
-    if (kb_frameRead(buf.data()) < 0) {
-      std::this_thread::sleep_for(std::chrono::milliseconds(10));  // no busy loop on a bad camera
-      continue;
-    }
-    const double t = clock_();
-    std::lock_guard<std::mutex> lock(frame_mutex_);
-    back_.rgb.swap(buf);
-    back_.stamp_s = t;
-    ++back_.seq;
-    buf.resize(back_.rgb.size());
-  }
+  const int rc = kb_captureStart();
+  if (rc != 0) throw KheperaError("kb_captureStart failed with code " + std::to_string(rc));
+  capture_thread_ = std::thread(capture_loop, capture_, bytes);
 }
 
 void KheperaRobot::stop_camera_locked() {
   if (!camera_open_) return;
-  capturing_ = false;
-  if (capture_thread_.joinable()) capture_thread_.join();
-  kb_captureStop();
-  kb_camera_release();
   camera_open_ = false;
+  bool finished = true;
+  if (capture_thread_.joinable()) {
+    std::unique_lock<std::mutex> lock(capture_->mutex);
+    capture_->quit = true;
+    const auto timeout = std::chrono::duration<double>(config_.camera_join_timeout_s);
+    finished = capture_->finished_cv.wait_for(lock, timeout, [this] { return capture_->finished; });
+    lock.unlock();
+    if (finished) {
+      capture_thread_.join();
+    } else {
+      capture_thread_.detach();
+      camera_abandoned_ = true;
+    }
+  }
+  kb_captureStop();  // STREAMOFF: also wakes a read the driver still holds
+  if (!finished) {
+    // The thread may still be inside kb_frameRead: releasing would unmap its buffers.
+    log("camera: kb_frameRead did not return within " +
+        std::to_string(config_.camera_join_timeout_s) + " s; left its thread, camera not released");
+    return;
+  }
+  kb_camera_release();
 }
 
 void KheperaRobot::safe_stop() {
   std::lock_guard<std::mutex> lock(dev_mutex_);
   if (stopped_.exchange(true)) return;
-  kh4_set_speed(0, 0, dev_);
-  kh4_SetMode(kh4RegIdle, dev_);
-  kh4_SetRGBLeds(0, 0, 0, 0, 0, 0, 0, 0, 0, dev_);
+  // Every step runs even if the one before failed: the dsPIC may take the next.
+  dspic_ok_locked("kh4_set_speed(0, 0)", kh4_set_speed(0, 0, dev_));
+  dspic_ok_locked("kh4_SetMode(kh4RegIdle)", kh4_SetMode(kh4RegIdle, dev_));
+  dspic_ok_locked("kh4_SetRGBLeds(off)", kh4_SetRGBLeds(0, 0, 0, 0, 0, 0, 0, 0, 0, dev_));
   stop_camera_locked();
   stop_done_ = true;
+}
+
+bool KheperaRobot::dspic_ok_locked(const char* call, int rc) {
+  if (rc == 0) {
+    consecutive_i2c_failures_ = 0;
+    return true;
+  }
+  ++i2c_failures_;
+  ++consecutive_i2c_failures_;
+  log(std::string(call) + " failed with " + kh4_error_name(rc) + " (" +
+      std::to_string(consecutive_i2c_failures_) + " in a row)");
+  if (consecutive_i2c_failures_ >= config_.max_consecutive_i2c_failures && !i2c_tripped_ &&
+      !stopped_) {
+    i2c_tripped_ = true;
+    log("I2C: " + std::to_string(consecutive_i2c_failures_) +
+        " dsPIC calls failed in a row; safe stop");
+  }
+  return false;
+}
+
+void KheperaRobot::stop_if_i2c_tripped() {
+  if (i2c_tripped_ && !stopped_) safe_stop();
+}
+
+void KheperaRobot::log(const std::string& line) {
+  if (log_) {
+    log_(line);
+  } else {
+    std::fprintf(stderr, "khepera: %s\n", line.c_str());
+  }
 }
 
 Robot KheperaRobot::view(int id, ObserverFeed* observer, PeerLink* peers) {
@@ -181,10 +319,14 @@ void KheperaRobot::stop_watchdog_thread() {
 bool KheperaRobot::read_battery(BatteryStatus* out) {
   char buf[64];
   std::memset(buf, 0, sizeof buf);
-  std::lock_guard<std::mutex> lock(dev_mutex_);
-  if (kh4_battery_status(buf, dev_) < 0) return false;
-  *out = decode_battery_buffer(buf);
-  return true;
+  bool ok;
+  {
+    std::lock_guard<std::mutex> lock(dev_mutex_);
+    ok = dspic_ok_locked("kh4_battery_status", kh4_battery_status(buf, dev_));
+  }
+  stop_if_i2c_tripped();
+  if (ok) *out = decode_battery_buffer(buf);
+  return ok;
 }
 
 std::array<std::uint16_t, 4> KheperaRobot::ground_ir() const {
@@ -192,45 +334,78 @@ std::array<std::uint16_t, 4> KheperaRobot::ground_ir() const {
   return ground_;
 }
 
+double KheperaRobot::camera_frame_age_s(double now_s) {
+  return now_s - camera_.latest().stamp_s;
+}
+
+double KheperaRobot::camera_stall_age_s() const {
+  return (2 * kFramesPerRead + 1) * config_.camera_frame_period_s;
+}
+
+long KheperaRobot::camera_read_failures() const {
+  if (!capture_) return 0;
+  std::lock_guard<std::mutex> lock(capture_->mutex);
+  return capture_->read_failures;
+}
+
 void KheperaRobot::KhWheels::set_speeds(double left_mps, double right_mps) {
-  std::lock_guard<std::mutex> lock(r_->dev_mutex_);
-  if (r_->stopped_) return;
-  kh4_set_speed(kh4_units_from_mps(left_mps), kh4_units_from_mps(right_mps), r_->dev_);
+  {
+    std::lock_guard<std::mutex> lock(r_->dev_mutex_);
+    if (r_->stopped_) return;
+    r_->dspic_ok_locked("kh4_set_speed", kh4_set_speed(kh4_units_from_mps(left_mps),
+                                                       kh4_units_from_mps(right_mps), r_->dev_));
+  }
+  r_->stop_if_i2c_tripped();
 }
 
 IrReadings KheperaRobot::KhIr::read() {
   char buf[24];
   std::memset(buf, 0, sizeof buf);
+  const double now_s = r_->clock_();
   IrReadings out;
-  out.stamp_s = r_->clock_();
-  std::lock_guard<std::mutex> lock(r_->dev_mutex_);
-  if (r_->stopped_ || kh4_proximity_ir(buf, r_->dev_) < 0) {
-    // A failed read reports "nothing near" rather than stale values; the floor never reads 0.
-    return out;
+  {
+    std::lock_guard<std::mutex> lock(r_->dev_mutex_);
+    if (r_->stopped_) return r_->last_ir_;
+    if (!r_->dspic_ok_locked("kh4_proximity_ir", kh4_proximity_ir(buf, r_->dev_))) {
+      // Keep the last good values (and their stamp): zeros would read as "nothing near" and
+      // would overwrite the ground baseline.
+      ++r_->ir_failures_;
+      out = r_->last_ir_;
+    } else {
+      const std::array<std::uint16_t, 12> v = decode_ir_buffer(buf);
+      for (int i = 0; i < IrReadings::kCount; ++i) r_->last_ir_.value[i] = v[i];
+      for (int i = 0; i < 4; ++i) r_->ground_[i] = v[8 + i];
+      r_->last_ir_.stamp_s = now_s;
+      out = r_->last_ir_;
+    }
   }
-  const std::array<std::uint16_t, 12> v = decode_ir_buffer(buf);
-  for (int i = 0; i < IrReadings::kCount; ++i) out.value[i] = v[i];
-  for (int i = 0; i < 4; ++i) r_->ground_[i] = v[8 + i];
+  r_->stop_if_i2c_tripped();
   return out;
 }
 
 const ImageRgb& KheperaRobot::KhCamera::latest() {
-  std::lock_guard<std::mutex> lock(r_->frame_mutex_);
-  if (r_->back_.seq != r_->front_.seq) {
-    r_->front_.rgb = r_->back_.rgb;
-    r_->front_.stamp_s = r_->back_.stamp_s;
-    r_->front_.seq = r_->back_.seq;
+  if (!r_->capture_) return r_->front_;
+  Capture& c = *r_->capture_;
+  std::lock_guard<std::mutex> lock(c.mutex);
+  if (c.back.seq != r_->front_.seq) {
+    r_->front_.rgb = c.back.rgb;
+    r_->front_.stamp_s = c.back.stamp_s;
+    r_->front_.seq = c.back.seq;
   }
   return r_->front_;
 }
 
 void KheperaRobot::KhLed::set(Rgb8 c) {
-  std::lock_guard<std::mutex> lock(r_->dev_mutex_);
-  if (r_->stopped_) return;
-  const char red = as_char(led_level_from_8bit(c.r)), green = as_char(led_level_from_8bit(c.g)),
-             blue = as_char(led_level_from_8bit(c.b));
-  // All three top LEDs show the marker colour: the Observer sees whichever is not occluded.
-  kh4_SetRGBLeds(red, green, blue, red, green, blue, red, green, blue, r_->dev_);
+  {
+    std::lock_guard<std::mutex> lock(r_->dev_mutex_);
+    if (r_->stopped_) return;
+    const char red = as_char(led_level_from_8bit(c.r)), green = as_char(led_level_from_8bit(c.g)),
+               blue = as_char(led_level_from_8bit(c.b));
+    // All three top LEDs show the marker colour: the Observer sees whichever is not occluded.
+    r_->dspic_ok_locked("kh4_SetRGBLeds", kh4_SetRGBLeds(red, green, blue, red, green, blue, red,
+                                                         green, blue, r_->dev_));
+  }
+  r_->stop_if_i2c_tripped();
 }
 
 }  // namespace khepera

@@ -7,19 +7,16 @@
 
 namespace fake_khepera {
 
-/// What the next calls return, and what the robot "senses". Reset by reset().
+/// What the robot "senses". Reset by reset(). Failures: fake_faults.hpp.
 struct Script {
-  int init_result = 0;                 ///< kh4_init
-  bool open_fails = false;             ///< knet_open returns NULL
   std::array<unsigned char, 24> ir{};  ///< the 24 bytes kh4_proximity_ir writes
-  int camera_init_result = 0;          ///< kb_camera_init: 0 ok, 1–3 adjusted, < 0 error
-  unsigned camera_width = 192;         ///< size it reports back when it adjusts (1–3)
+  unsigned camera_width = 192;         ///< size kb_camera_init reports back when it adjusts (1–3)
   unsigned camera_height = 144;
   std::array<unsigned char, 12> battery{};  ///< the bytes kh4_battery_status writes
   int frame_sleep_us = 2000;                ///< kb_frameRead "exposure" time
 };
 
-/// Forget every call and restore the default script.
+/// Forget every call, restore the default script, clear the faults.
 void reset();
 /// The script (edit before the code under test runs).
 Script& script();

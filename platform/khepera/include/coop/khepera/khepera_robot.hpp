@@ -2,9 +2,13 @@
 //
 // One KheperaRobot owns the dsPIC handle and the camera; it is not copyable. Every path out —
 // normal exit (destructor), SIGINT/SIGTERM (the loop checks stop_requested()), an exception
-// (the destructor runs during unwinding), and the watchdog (no control tick for 200 ms) — ends
-// in safe_stop(): wheels 0,0 → idle mode → LEDs off → camera stopped and released. The stop is
-// latched: afterwards wheel and LED commands are ignored and the program should exit.
+// (the destructor runs during unwinding), the watchdog (no control tick for 200 ms) and
+// repeated I2C failures — ends in safe_stop(): wheels 0,0 → idle mode → LEDs off → camera
+// stopped and released. The stop is latched: afterwards wheel and LED commands are ignored and
+// the program should exit.
+//
+// libkhepera's convention: 0 is success, anything else a failure whatever its sign (kh4_* give
+// +55/+56 on an I2C failure, +58 with no handle; kh4_init −1; kb_camera_init −1…−8 or −errno).
 #pragma once
 
 #include <array>
@@ -12,6 +16,7 @@
 #include <condition_variable>
 #include <cstdint>
 #include <functional>
+#include <memory>
 #include <mutex>
 #include <stdexcept>
 #include <string>
@@ -26,6 +31,9 @@ namespace khepera {
 
 /// A clock in seconds (monotonic on the robot; injected by tests).
 using Clock = std::function<double()>;
+/// Where the backend reports failures (one line each, no newline). May be called from the
+/// watchdog thread: it must be thread-safe.
+using LogSink = std::function<void(const std::string&)>;
 
 class KheperaError : public std::runtime_error {
  public:
@@ -39,12 +47,31 @@ struct KheperaConfig {
   int acc_div = 0;
   int min_speed_acc = 20;  ///< units: below this the profile starts at once
   int min_speed_dec = 1;
-  int max_speed_units = 1200;  ///< profile's top speed (1200 units ≈ 0.81 m/s)
+  /// kh4_SetSpeedProfile's max_speed goes to the position-control speed register: it is no cap
+  /// in speed-profile mode. kh4_units_from_mps (units.hpp) is what limits the speed.
+  int max_speed_units = 1200;
   unsigned camera_width_px = 192;
   unsigned camera_height_px = 144;
   bool use_camera = true;
+  /// The sensor's frame period at 192 × 144 (about 16 fps). kb_frameRead reads three frames
+  /// and keeps the last, so one read takes about three periods.
+  double camera_frame_period_s = 1.0 / 16.0;
+  /// Shutdown waits this long for the capture thread (a kb_frameRead can block forever), then
+  /// leaves it and goes on: the whole stop stays within 1 s.
+  double camera_join_timeout_s = 0.5;
   double watchdog_timeout_s = 0.2;  ///< no control tick for this long → safe stop
+  /// This many failed dsPIC calls in a row (wheels, IR, LEDs, battery) → safe stop. At 50 Hz
+  /// with two calls a tick that is 0.1 s of a dead I2C bus; single glitches are only logged.
+  int max_consecutive_i2c_failures = 10;
 };
+
+/// kb_frameRead reads this many frames per call and returns the last.
+constexpr int kFramesPerRead = 3;
+
+/// A libkhepera kh4_* result by name: "55 (KB_ERROR_KH4RCVERR: I2C read from the dsPIC failed)".
+std::string kh4_error_name(int code);
+/// A kb_camera_init result by name (K-Team's codes −1…−8, −errno, 1–3 size adjusted).
+std::string camera_init_code_name(int code);
 
 /// Battery state from kh4_battery_status (DS2781 gauge).
 struct BatteryStatus {
@@ -67,8 +94,9 @@ class KheperaRobot {
  public:
   /// kh4_init, knet_open("Khepera4:dsPic", KNET_BUS_I2C, 0, NULL), speed profile, speed-profile
   /// mode, camera at the configured size (accepting libkhepera's adjustment, codes 1–3), and
-  /// the capture thread. Throws KheperaError (after releasing what it had opened).
-  KheperaRobot(const KheperaConfig& config, Clock clock);
+  /// the capture thread. Throws KheperaError naming the call and its code (after releasing
+  /// what it had opened). Failures later on go to `log` (default: stderr).
+  KheperaRobot(const KheperaConfig& config, Clock clock, LogSink log = LogSink());
   ~KheperaRobot();
   KheperaRobot(const KheperaRobot&) = delete;
   KheperaRobot& operator=(const KheperaRobot&) = delete;
@@ -93,13 +121,27 @@ class KheperaRobot {
   /// True once the shutdown sequence has completed.
   bool stopped() const { return stop_done_.load(); }
   bool watchdog_tripped() const { return watchdog_tripped_.load(); }
+  /// True once max_consecutive_i2c_failures dsPIC calls in a row failed (and the robot stopped).
+  bool i2c_tripped() const { return i2c_tripped_.load(); }
+  /// Failed dsPIC calls so far (all of them, not only consecutive ones).
+  long i2c_failures() const { return i2c_failures_.load(); }
+  /// Failed IR reads so far (each kept the last good values).
+  long ir_failures() const { return ir_failures_.load(); }
 
-  /// False if the read failed.
+  /// False if the read failed (*out untouched).
   bool read_battery(BatteryStatus* out);
-  /// The latest ground IR values (indices 8–11 of the buffer), from the last ir().read().
+  /// The latest good ground IR values (indices 8–11 of the buffer), from ir().read().
   std::array<std::uint16_t, 4> ground_ir() const;
   /// kb_camera_init's result (0, or 1–3 if it adjusted the size) and the size in use.
   int camera_init_code() const { return camera_code_; }
+  /// Seconds since the newest frame was stamped (since the capture started if none yet).
+  double camera_frame_age_s(double now_s);
+  /// A frame older than two reads and a period (≈ 0.44 s at 16 fps) means the camera stalled.
+  double camera_stall_age_s() const;
+  /// Failed kb_frameRead calls so far.
+  long camera_read_failures() const;
+  /// True if shutdown gave up waiting for a blocked kb_frameRead and left its thread.
+  bool camera_abandoned() const { return camera_abandoned_.load(); }
 
  private:
   class KhWheels : public Wheels {
@@ -135,33 +177,47 @@ class KheperaRobot {
     KheperaRobot* r_;
   };
 
+  struct Capture;  // shared with the capture thread, which may outlive this object
+
+  static void capture_loop(std::shared_ptr<Capture> c, std::size_t bytes);
+  void configure_dspic();
   void open_camera();
-  void capture_loop();
   void stop_camera_locked();
   void stop_watchdog_thread();
+  // Counts a dsPIC call's result; true if it succeeded. Caller holds dev_mutex_.
+  bool dspic_ok_locked(const char* call, int rc);
+  // After a dsPIC call, outside dev_mutex_: the safe stop once the failures tripped.
+  void stop_if_i2c_tripped();
+  void log(const std::string& line);
 
   KheperaConfig config_;
   Clock clock_;
+  LogSink log_;
   knet_dev_s* dev_ = nullptr;
   mutable std::mutex dev_mutex_;        // dsPIC calls from the control and watchdog threads
   std::atomic<bool> stopped_{false};    // stop begun: commands are ignored from here on
   std::atomic<bool> stop_done_{false};  // shutdown sequence completed
   std::atomic<bool> watchdog_tripped_{false};
-  double last_tick_s_ = 0.0;  // guarded by watchdog_mutex_
+  std::atomic<bool> i2c_tripped_{false};
+  std::atomic<long> i2c_failures_{0};
+  std::atomic<long> ir_failures_{0};
+  int consecutive_i2c_failures_ = 0;  // guarded by dev_mutex_
+  double last_tick_s_ = 0.0;          // guarded by watchdog_mutex_
 
   KhWheels wheels_{this};
   KhIr ir_{this};
   KhCamera camera_{this};
   KhLed led_{this};
-  std::array<std::uint16_t, 4> ground_{};
+  std::array<std::uint16_t, 4> ground_{};  // guarded by dev_mutex_
+  IrReadings last_ir_;                     // the last good reading, guarded by dev_mutex_
 
-  // Camera: a capture thread fills `back_`; latest() copies it to `front_` when newer.
+  // Camera: the capture thread fills Capture::back; latest() copies it to `front_` when newer.
   bool camera_open_ = false;
   int camera_code_ = 0;
-  std::mutex frame_mutex_;
-  ImageRgb back_, front_;
-  std::atomic<bool> capturing_{false};
+  std::shared_ptr<Capture> capture_;
+  ImageRgb front_;
   std::thread capture_thread_;
+  std::atomic<bool> camera_abandoned_{false};
 
   std::mutex watchdog_mutex_;
   std::condition_variable watchdog_cv_;
