@@ -10,6 +10,7 @@
 #include <iomanip>
 #include <iostream>
 #include <memory>
+#include <mutex>
 #include <sstream>
 #include <thread>
 
@@ -29,7 +30,8 @@ const char* kUsage =
     "(or duration_s), then stops safely: wheels 0, idle mode, LEDs off, camera released.\n"
     "A watchdog does the same if no control tick happens for 200 ms.\n"
     "  --check   only validate ROBOT_FILE and its key file, then exit\n"
-    "Exit status: 0 normal stop, 1 runtime error, 2 bad robot file or usage, 3 watchdog.\n"
+    "Exit status: 0 normal stop, 1 runtime error, 2 bad robot file or usage, 3 watchdog,\n"
+    "4 repeated I2C failures (the dsPIC stopped answering).\n"
     "See docs/khepera4.md for the robot-file keys.\n";
 
 #if COOP_KHEPERA_FAKE
@@ -60,12 +62,15 @@ class Log {
     out_ << v;
     return *this;
   }
+  // Thread-safe: the backend reports from its watchdog thread too.
   void line(double t, const std::string& text) {
+    std::lock_guard<std::mutex> lock(mutex_);
     out_ << t << " " << text << "\n";
     out_.flush();  // the robot may lose power at any moment
   }
 
  private:
+  std::mutex mutex_;
   std::ofstream out_;
 };
 
@@ -74,6 +79,20 @@ std::string describe(const coop::net::LinkStats& s) {
   o << "recv " << s.received << " ok " << s.accepted << " malformed " << s.malformed << " badkey "
     << s.unauthenticated << " replayed " << s.replayed << " ignored " << s.ignored;
   return o.str();
+}
+
+// Logs when the camera's newest frame gets older than a stalled read allows, and when it
+// recovers (kb_frameRead takes three frame periods: see KheperaRobot::camera_stall_age_s).
+bool report_camera(coop::khepera::KheperaRobot& robot, double now_s, bool was_stalled, Log& log) {
+  const double age_s = robot.camera_frame_age_s(now_s);
+  const bool stalled = age_s > robot.camera_stall_age_s();
+  if (stalled != was_stalled) {
+    std::ostringstream o;
+    o << (stalled ? "camera stalled: newest frame " : "camera recovered: newest frame ") << age_s
+      << " s old (" << robot.camera_read_failures() << " failed reads)";
+    log.line(now_s, o.str());
+  }
+  return stalled;
 }
 
 int run(const coop::RobotFile& rf) {
@@ -94,7 +113,8 @@ int run(const coop::RobotFile& rf) {
 
   khepera::KheperaConfig config;
   config.use_camera = rf.camera;
-  khepera::KheperaRobot robot(config, clock);
+  khepera::KheperaRobot robot(config, clock,
+                              [&log, &clock](const std::string& l) { log.line(clock(), l); });
   robot.led().set(rf.marker);
   khepera::BatteryStatus battery;
   if (robot.read_battery(&battery)) {
@@ -113,6 +133,7 @@ int run(const coop::RobotFile& rf) {
   const auto t0 = std::chrono::steady_clock::now();
   long tick = 0;
   const char* reason = "signal";
+  bool camera_stalled = false;
   for (;; ++tick) {
     if (khepera::stop_requested()) break;
     const double now_s = clock();
@@ -124,6 +145,11 @@ int run(const coop::RobotFile& rf) {
       log.line(now_s, "WATCHDOG: no control tick for 200 ms; robot stopped");
       return 3;
     }
+    if (robot.i2c_tripped()) {
+      log.line(now_s, "I2C: the dsPIC stopped answering; robot stopped");
+      return 4;
+    }
+    if (rf.camera) camera_stalled = report_camera(robot, now_s, camera_stalled, log);
     robot.control_tick(now_s);
     controller.tick(now_s, view);
     const auto& tr = controller.transitions();
@@ -135,7 +161,8 @@ int run(const coop::RobotFile& rf) {
       std::ostringstream r;
       r << "state " << to_string(controller.state()) << " status " << to_string(controller.status())
         << " observer age " << net::observer_age_s(feed.latest(), now_s) << " s ["
-        << describe(feed.stats()) << "] peers [" << describe(link.stats()) << "]";
+        << describe(feed.stats()) << "] peers [" << describe(link.stats()) << "] i2c failures "
+        << robot.i2c_failures() << " ir failures " << robot.ir_failures();
       log.line(now_s, r.str());
       next_report_s = now_s + 1.0;
     }
