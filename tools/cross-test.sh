@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Cross-builds the robot-side code (COOP_ROBOT_ONLY=ON) for armhf, statically, with the
 # libkhepera test double, and runs the behaviour, platform (Khepera backend, net) and
-# robot-file tests plus `coop-robot --help` under qemu-arm.
+# robot-file tests plus `coop-robot --help` under qemu-arm; then builds coop-robot against a
+# mock SDK folder with K-Team's real layout (tools/test-sdk-layout.sh, in build-dir/sdk-layout).
 # Usage: tools/cross-test.sh [build-dir]   (default build-armhf)
 # COOP_CROSS_BUILD_ONLY=1: build only (tools/test-flash.sh uses this).
 # GoogleTest for armhf is built from Debian's sources in /usr/src/googletest (once per build dir).
@@ -41,4 +42,5 @@ file "$robot" | grep -q "statically linked" || { echo "cross-test: $robot is not
 echo "cross-test: coop-robot --help runs under $(basename "$qemu")"
 # CTest runs each armhf test through CMAKE_CROSSCOMPILING_EMULATOR (qemu).
 ctest --test-dir "$build" --output-on-failure -j "$jobs"
+bash tools/test-sdk-layout.sh "$build/sdk-layout"
 echo "cross-test: passed in $(( $(date +%s) - start )) s"

@@ -9,6 +9,7 @@ packages=(
   clang-14 libfuzzer-14-dev libclang-rt-14-dev
   libssl-dev libsodium-dev
   libsodium-dev:armhf
+  libv4l-dev:armhf libjpeg-dev:armhf
   g++-arm-linux-gnueabihf qemu-user-static
   openssh-server openssh-client
   opencv-doc
@@ -16,7 +17,8 @@ packages=(
 
 SUDO=""
 [ "$(id -u)" -eq 0 ] || SUDO=sudo
-# The armhf cross build (tools/cross-test.sh) links Debian's armhf libsodium (multiarch).
+# The armhf cross build (tools/cross-test.sh) links Debian's armhf libsodium (multiarch), and a
+# static libkhepera.a needs libv4l2 and libjpeg as K-Team's programs link them.
 if ! dpkg --print-foreign-architectures | grep -qx armhf; then
   $SUDO dpkg --add-architecture armhf
 fi

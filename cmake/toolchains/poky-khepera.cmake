@@ -1,11 +1,14 @@
-# K-Team's Khepera IV SDK (Yocto/Poky 1.8, arm-poky-linux-gnueabi-, GCC 4.9.2: C++14 at most).
-# Source the SDK environment first, or give the sysroot and the compiler folder:
-#   source /usr/local/khepera4-yocto/build/tmp/environment-setup-cortexa8hf-vfp-neon-poky-linux-gnueabi
-#   cmake -S . -B build-kh4 -DCMAKE_TOOLCHAIN_FILE=cmake/toolchains/poky-khepera.cmake \
+# K-Team's Khepera IV SDK (Yocto/Poky 1.8, arm-poky-linux-gnueabi-, GCC 4.9.2: C++14 at most),
+# installed where K-Team's libkhepera 2.1 Makefiles expect it, /opt/poky/1.8. Source the SDK
+# environment first, or give the sysroot and the compiler folder:
+#   source /opt/poky/1.8/environment-setup-cortexa8hf-vfp-neon-poky-linux-gnueabi
+#   cmake -S . -B build-poky -DCMAKE_TOOLCHAIN_FILE=cmake/toolchains/poky-khepera.cmake \
 #         -DCOOP_ROBOT_ONLY=ON -DCOOP_BUILD_TESTS=OFF -DCOOP_LIBKHEPERA_DIR=$HOME/libkhepera-2.1
 # POKY_SYSROOT (option or environment; default $SDKTARGETSYSROOT): the target sysroot.
 # POKY_BIN (option or environment; default: PATH): folder with arm-poky-linux-gnueabi-g++.
-# Not testable in this project's CI (the SDK is K-Team's and not redistributed).
+# Libraries and headers are searched only in the sysroot; COOP_LIBKHEPERA_DIR is the exception
+# (cmake/CoopLibkhepera.cmake): it may be anywhere. tools/test-sdk-layout.sh runs this file with
+# a fake sysroot and Debian's armhf compiler behind wrappers; the real SDK is not in CI.
 set(CMAKE_SYSTEM_NAME Linux)
 set(CMAKE_SYSTEM_PROCESSOR armv7l)
 
@@ -22,6 +25,8 @@ set(_poky_prefix arm-poky-linux-gnueabi-)
 if(POKY_BIN)
   set(_poky_prefix "${POKY_BIN}/arm-poky-linux-gnueabi-")
 endif()
+# try_compile projects re-read this file: hand them the two settings.
+list(APPEND CMAKE_TRY_COMPILE_PLATFORM_VARIABLES POKY_SYSROOT POKY_BIN)
 set(CMAKE_C_COMPILER ${_poky_prefix}gcc)
 set(CMAKE_CXX_COMPILER ${_poky_prefix}g++)
 
