@@ -124,4 +124,21 @@ printf '%s\n' 'kh4_set_speed(0,0)' 'kh4_SetMode(0)' 'kh4_SetRGBLeds(0,0,0,0,0,0,
 diff "$tmp/want" "$tmp/last6" >&2 || fail "shutdown sequence differs"
 ticks=$(grep -c '^kh4_set_speed' "$calls")
 [ "$ticks" -gt 10 ] || fail "only $ticks wheel commands: the control loop did not run"
+
+# A camera whose kb_frameRead never returns: stop still succeeds (coop-flash gives it 1.5 s),
+# the motors stop first, and the program leaves the blocked read behind.
+rm -f "$calls"
+timeout 60 "${flash[@]}" --env FAKE_LIBKHEPERA_FAULTS=kb_frameRead=hang \
+  start 127.0.0.1 "$tmp/lab/robot1.robot" || fail "start with a hung camera"
+sleep 2
+t0=$(date +%s%N)
+timeout 60 "${flash[@]}" stop 127.0.0.1 || fail "stop with a hung camera"
+stop_ms=$(( ($(date +%s%N) - t0) / 1000000 ))
+timeout 60 "${flash[@]}" --log-dir "$tmp/fetched2" log 127.0.0.1 "$tmp/lab/robot1.robot" || fail "log 2"
+grep -q "left its thread" "$tmp/fetched2/robot1.log" || fail "hung camera not reported in the log"
+tail -n 5 "$calls" > "$tmp/last5"
+printf '%s\n' 'kh4_set_speed(0,0)' 'kh4_SetMode(0)' 'kh4_SetRGBLeds(0,0,0,0,0,0,0,0,0)' \
+  'kb_captureStop()' 'knet_close(1)' > "$tmp/want5"
+diff "$tmp/want5" "$tmp/last5" >&2 || fail "shutdown sequence with a hung camera differs"
+echo "test-flash: coop-flash stop with a hung camera returned in $stop_ms ms"
 echo "test-flash: passed in $(( $(date +%s) - start_s )) s (sshd on 127.0.0.1:$port, $ticks wheel commands)"
