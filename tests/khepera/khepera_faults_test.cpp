@@ -17,7 +17,6 @@ namespace coop {
 namespace khepera {
 namespace {
 
-using fake_khepera::calls;
 using fake_khepera::calls_starting;
 using fake_khepera::Fn;
 using fake_khepera::kForever;
@@ -107,7 +106,7 @@ TEST_F(KheperaFaultTest, PositiveSpeedProfileErrorStopsStartUp) {
             "kh4_SetSpeedProfile failed with 56 (KB_ERROR_KH4SENERR: I2C write to the dsPIC "
             "failed)");
   EXPECT_TRUE(calls_starting("kh4_SetMode(2)").empty());  // never switched to speed profile
-  EXPECT_EQ(calls().back(), "knet_close(1)");
+  EXPECT_EQ(fake_khepera::calls().back(), "knet_close(1)");
 }
 
 TEST_F(KheperaFaultTest, PositiveModeSwitchErrorStopsStartUp) {
@@ -128,7 +127,7 @@ TEST_F(KheperaFaultTest, CameraInitErrnoCodesStopStartUpAndReleaseTheDevice) {
     EXPECT_EQ(what.find("kb_camera_init failed with " + camera_init_code_name(code)), 0u) << what;
     EXPECT_EQ(calls_starting("kb_camera_release").size(), 1u) << code;
     EXPECT_TRUE(calls_starting("kb_captureStart").empty()) << code;
-    EXPECT_EQ(calls().back(), "knet_close(1)") << code;
+    EXPECT_EQ(fake_khepera::calls().back(), "knet_close(1)") << code;
   }
 }
 
@@ -220,7 +219,7 @@ TEST_F(KheperaFaultTest, HungCameraIsLeftBehindAndShutdownFinishes) {
   const std::vector<std::string> want = {"kh4_set_speed(0,0)", "kh4_SetMode(0)",
                                          "kh4_SetRGBLeds(0,0,0,0,0,0,0,0,0)", "kb_captureStop()",
                                          "knet_close(1)"};
-  const std::vector<std::string> all = calls();
+  const std::vector<std::string> all = fake_khepera::calls();
   ASSERT_GE(all.size(), want.size());
   EXPECT_EQ(std::vector<std::string>(all.end() - 5, all.end()), want);
   EXPECT_TRUE(calls_starting("kb_camera_release").empty());
