@@ -107,7 +107,9 @@ sleep 2
 pid=$(cat "$tmp/robot-home/coop-robot.pid")
 kill -0 "$pid" 2>/dev/null || fail "coop-robot not running after start"
 timeout 60 "${flash[@]}" stop 127.0.0.1 || fail "stop"
-kill -0 "$pid" 2>/dev/null && fail "coop-robot still running after stop"
+# Exited means gone or a zombie (its parent is init, which may reap it late).
+state=$(cut -d' ' -f3 "/proc/$pid/stat" 2>/dev/null || true)
+[ -z "$state" ] || [ "$state" = Z ] || fail "coop-robot still running after stop"
 timeout 60 "${flash[@]}" --log-dir "$tmp/fetched" log 127.0.0.1 "$tmp/lab/robot1.robot" || fail "log"
 
 log=$tmp/fetched/robot1.log
