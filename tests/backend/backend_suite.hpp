@@ -2,7 +2,7 @@
 // passes it (SimRobot, MockRobot, KheperaRobot on the libkhepera test double). C++14.
 //
 // A harness H wraps one backend and says how to observe it from outside:
-//   H::kName; H::kHasMotion (its wheels move a robot we can watch); H::kHasSafeStop and
+//   H::name(); H::kHasMotion (its wheels move a robot we can watch); H::kHasSafeStop and
 //   H::kHasWatchdog (the 200 ms watchdog); H::kScriptedIr (its IR values are put in by the
 //   harness per index rather than measured from geometry).
 //   Robot robot();  double now_s();  void advance(double dt_s);
@@ -55,7 +55,7 @@ TYPED_TEST_P(BackendSuite, WheelSpeedsAreMetresPerSecondSentAsLibkheperaUnits) {
 
 TYPED_TEST_P(BackendSuite, PositiveSpeedsDriveForward) {
   if (!TypeParam::kHasMotion) {
-    GTEST_SKIP() << TypeParam::kName << ": no motion to watch; positive kh4 units are forward "
+    GTEST_SKIP() << TypeParam::name() << ": no motion to watch; positive kh4 units are forward "
                  << "by K-Team's convention (checked by the units test)";
   }
   Robot r = this->h.robot();
@@ -76,7 +76,7 @@ TYPED_TEST_P(BackendSuite, IrIndexMatchesTheSensorAngle) {
     for (int k = 1; k < IrReadings::kCount; ++k) {
       if (ir.value[k] > ir.value[best]) best = k;
     }
-    EXPECT_EQ(best, i) << TypeParam::kName << ": obstacle at "
+    EXPECT_EQ(best, i) << TypeParam::name() << ": obstacle at "
                        << ir_sensor_angle_rad(i) * 180.0 / 3.14159265358979323846 << " deg";
     const int opposite = (i + 4) % IrReadings::kCount;
     EXPECT_GT(ir.value[i], ir.value[opposite] + 100) << i;
@@ -114,15 +114,15 @@ TYPED_TEST_P(BackendSuite, TopLedShowsTheColour) {
     this->h.robot().led->set(c);
     const Rgb8 seen = this->h.led_seen();
     // Within the Khepera's 6-bit LED step (255 / 63 ≈ 4); exact elsewhere.
-    EXPECT_LE(std::abs(seen.r - c.r), 4) << TypeParam::kName;
-    EXPECT_LE(std::abs(seen.g - c.g), 4) << TypeParam::kName;
-    EXPECT_LE(std::abs(seen.b - c.b), 4) << TypeParam::kName;
+    EXPECT_LE(std::abs(seen.r - c.r), 4) << TypeParam::name();
+    EXPECT_LE(std::abs(seen.g - c.g), 4) << TypeParam::name();
+    EXPECT_LE(std::abs(seen.b - c.b), 4) << TypeParam::name();
   }
 }
 
 TYPED_TEST_P(BackendSuite, SafeStopZeroesTheWheelsAndLatches) {
   if (!TypeParam::kHasSafeStop) {
-    GTEST_SKIP() << TypeParam::kName << ": no safe stop; a simulated or mock robot stops when "
+    GTEST_SKIP() << TypeParam::name() << ": no safe stop; a simulated or mock robot stops when "
                  << "its owner stops ticking it";
   }
   Robot r = this->h.robot();
@@ -137,7 +137,7 @@ TYPED_TEST_P(BackendSuite, SafeStopZeroesTheWheelsAndLatches) {
 
 TYPED_TEST_P(BackendSuite, WatchdogStopsAfter200msWithoutATick) {
   if (!TypeParam::kHasWatchdog) {
-    GTEST_SKIP() << TypeParam::kName << ": no watchdog; its time only moves when it is ticked";
+    GTEST_SKIP() << TypeParam::name() << ": no watchdog; its time only moves when it is ticked";
   }
   Robot r = this->h.robot();
   const double t = this->h.now_s();

@@ -24,7 +24,7 @@ int scripted_ir(int sensor, int obstacle_index) {
 
 class MockHarness : public NoStop {
  public:
-  static constexpr const char* kName = "MockRobot";
+  static const char* name() { return "MockRobot"; }
   static constexpr bool kHasMotion = true;
   static constexpr bool kScriptedIr = true;
 
@@ -69,7 +69,7 @@ class MockHarness : public NoStop {
 // "hardware" we observe.
 class KheperaHarness {
  public:
-  static constexpr const char* kName = "KheperaRobot";
+  static const char* name() { return "KheperaRobot"; }
   static constexpr bool kHasMotion = false;
   static constexpr bool kScriptedIr = true;
   static constexpr bool kHasSafeStop = true;

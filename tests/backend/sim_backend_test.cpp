@@ -13,7 +13,7 @@ constexpr double kPi = 3.14159265358979323846;
 
 class SimHarness : public NoStop {
  public:
-  static constexpr const char* kName = "SimRobot";
+  static const char* name() { return "SimRobot"; }
   static constexpr bool kHasMotion = true;
   static constexpr bool kScriptedIr = false;
 
