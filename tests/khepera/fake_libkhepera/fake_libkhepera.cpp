@@ -345,7 +345,12 @@ int kb_captureStop(void) {
 
 int kb_frameRead(unsigned char* output) {
   maybe_block();
-  std::this_thread::sleep_for(std::chrono::microseconds(state().script.frame_sleep_us));
+  int sleep_us;
+  {
+    std::lock_guard<std::mutex> lock(state().mutex);  // a thread left behind outlives its test
+    sleep_us = state().script.frame_sleep_us;
+  }
+  std::this_thread::sleep_for(std::chrono::microseconds(sleep_us));
   if (const int rc = injected(Fn::kb_frameRead)) return rc;
   fake_khepera::State& st = state();
   int n;
