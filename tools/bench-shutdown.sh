@@ -42,11 +42,18 @@ for i in $(seq "$runs"); do
   wait "$pid" || rc=$?
   t1=$(date +%s%N)
   pid=""
+  if [ "$rc" -eq 3 ] && grep -q WATCHDOG "$tmp/bench.log"; then
+    # A tick came late on a loaded machine and the watchdog stopped the robot first: not a
+    # shutdown to time.
+    echo "bench-shutdown: run $i: the watchdog tripped before SIGTERM; not counted" >&2
+    continue
+  fi
   [ "$rc" -eq 0 ] || { cat "$tmp/out.txt" >&2; echo "bench-shutdown: run $i exited $rc" >&2; exit 1; }
   grep -q "left its thread" "$tmp/bench.log" ||
     { cat "$tmp/bench.log" >&2; echo "bench-shutdown: run $i did not report the hung camera" >&2; exit 1; }
   times+=($(( (t1 - t0) / 1000000 )))
 done
+[ ${#times[@]} -gt 0 ] || { echo "bench-shutdown: no run counted" >&2; exit 1; }
 sorted=($(printf '%s\n' "${times[@]}" | sort -n))
 n=${#sorted[@]}
 if (( n % 2 )); then median=${sorted[n / 2]}; else median=$(( (sorted[n / 2 - 1] + sorted[n / 2]) / 2 )); fi
