@@ -204,6 +204,25 @@ TEST_F(KheperaFaultTest, FailuresOfDifferentCallsCountTogetherAndASuccessResets)
   EXPECT_EQ(robot.i2c_failures(), 2 * n + 1);
 }
 
+TEST_F(KheperaFaultTest, SafeStopRunsEveryStepWhenTheDsPicFails) {
+  KheperaRobot robot(KheperaConfig(), clock(), sink());
+  fake_khepera::fail(Fn::kh4_set_speed, kI2cSendError);
+  fake_khepera::fail(Fn::kh4_SetMode, kI2cSendError);
+  fake_khepera::fail(Fn::kh4_SetRGBLeds, kI2cSendError);
+  fake_khepera::fail(Fn::kb_captureStop, -1);
+  robot.safe_stop();
+  EXPECT_TRUE(robot.stopped());
+  const std::vector<std::string> all = fake_khepera::calls();
+  const std::vector<std::string> want = {"kh4_set_speed(0,0)", "kh4_SetMode(0)",
+                                         "kh4_SetRGBLeds(0,0,0,0,0,0,0,0,0)", "kb_captureStop()",
+                                         "kb_camera_release()"};
+  ASSERT_GE(all.size(), want.size());
+  EXPECT_EQ(std::vector<std::string>(all.end() - 5, all.end()), want);
+  EXPECT_TRUE(logged("kh4_SetMode(kh4RegIdle) failed with 56"));
+  EXPECT_TRUE(logged("kb_captureStop failed with code -1"));
+  EXPECT_FALSE(robot.i2c_tripped());  // the stop is already under way
+}
+
 TEST_F(KheperaFaultTest, HungCameraIsLeftBehindAndShutdownFinishes) {
   fake_khepera::block_frame_read(kForever);
   KheperaConfig config;

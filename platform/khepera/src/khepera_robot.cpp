@@ -211,7 +211,8 @@ void KheperaRobot::stop_camera_locked() {
       camera_abandoned_ = true;
     }
   }
-  kb_captureStop();  // STREAMOFF: also wakes a read the driver still holds
+  const int rc = kb_captureStop();  // STREAMOFF: also wakes a read the driver still holds
+  if (rc != 0) log("kb_captureStop failed with code " + std::to_string(rc));
   if (!finished) {
     // The thread may still be inside kb_frameRead: releasing would unmap its buffers.
     log("camera: kb_frameRead did not return within " +
