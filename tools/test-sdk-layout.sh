@@ -71,6 +71,7 @@ file "$robot" | grep -q "ARM, EABI5" || fail "$robot is not armhf"
 file "$robot" | grep -q "statically linked" || fail "$robot is not static"
 "$qemu" "$robot" --help | grep -q "Built with libkhepera 2.1 (K-Team)" ||
   fail "coop-robot --help does not name K-Team's libkhepera"
+grep -qa "libkhepera TEST DOUBLE" "$robot" || fail "$robot lacks the test-double marker"
 echo "test-sdk-layout: 1. armhf-static against $sdk: static coop-robot, runs under qemu"
 
 # --- the fake Poky SDK: compiler wrappers and a sysroot ----------------------------------------

@@ -22,6 +22,10 @@ struct knet_dev_s {
   int unused;
 };
 
+// In every program linked with the double, even one whose build believes it has K-Team's
+// library (the mock SDK): coop-flash refuses a binary that contains this.
+extern "C" const char fake_libkhepera_marker[] = "libkhepera TEST DOUBLE: not for a robot";
+
 #ifdef FAKE_LIBKHEPERA_SDK_DEPS
 // The mock SDK's libkhepera.a (tools/test-sdk-layout.sh) needs libv4l2 and libjpeg as K-Team's
 // does: its camera code calls them. Referenced, never called.
