@@ -138,6 +138,7 @@ timeout 60 "${flash[@]}" stop 127.0.0.1 || fail "stop with a hung camera"
 stop_ms=$(( ($(date +%s%N) - t0) / 1000000 ))
 timeout 60 "${flash[@]}" --log-dir "$tmp/fetched2" log 127.0.0.1 "$tmp/lab/robot1.robot" || fail "log 2"
 grep -q "left its thread" "$tmp/fetched2/robot1.log" || fail "hung camera not reported in the log"
+grep -q "camera stalled" "$tmp/fetched2/robot1.log" || fail "the stalled camera was not logged"
 tail -n 5 "$calls" > "$tmp/last5"
 printf '%s\n' 'kh4_set_speed(0,0)' 'kh4_SetMode(0)' 'kh4_SetRGBLeds(0,0,0,0,0,0,0,0,0)' \
   'kb_captureStop()' 'knet_close(1)' > "$tmp/want5"
