@@ -43,6 +43,32 @@ TrialOutput short_trial(std::uint64_t base_seed) {
   return run_trial(sc, opt);
 }
 
+TEST(ClosedLoop, ExpCTrialReachesTheGoalAcrossArena2) {
+  SKIP_UNDER_SANITIZERS();
+  // Arena 2, red cubes, the box from the near corner to the far end: trial 2 (seed 3003) is one
+  // the shipped files complete (docs/calibration.md, "Validation"); a few seconds of wall time.
+  const sim::Scenario sc = sim::load_scenario("scenarios/exp_c.yaml");
+  TrialOptions opt;
+  opt.trial = 2;
+  const TrialOutput out = run_trial(sc, opt);
+  EXPECT_EQ(out.record.outcome, Outcome::kSuccess) << out.record.stop_reason;
+  EXPECT_EQ(out.record.stop_reason, "box centroid within 40 px of goal");
+  EXPECT_GT(out.record.box_moved_m, 4.0);  // most of the arena's 6.7 m
+  EXPECT_GT(out.record.markers_valid_fraction, 0.95);
+}
+
+TEST(ClosedLoop, ExpELoneRobotDocksWithoutShovingTheBox) {
+  SKIP_UNDER_SANITIZERS();
+  // Trial 0 (seed 5001): found, approached and docked behind the box, which stays where it was.
+  const sim::Scenario sc = sim::load_scenario("scenarios/exp_e.yaml");
+  TrialOptions opt;
+  opt.trial = 0;
+  const TrialOutput out = run_trial(sc, opt);
+  EXPECT_EQ(out.record.outcome, Outcome::kSuccess) << out.record.stop_reason;
+  EXPECT_LT(out.record.box_moved_m, 0.02);
+  EXPECT_LT(out.record.box_turned_deg, 2.0);
+}
+
 TEST(ClosedLoop, SameSeedSameTrajectoryOtherSeedDiffers) {
   const TrialOutput a = short_trial(77), b = short_trial(77), c = short_trial(78);
   ASSERT_GT(a.trace.samples.size(), 10u);
