@@ -3,7 +3,13 @@
 # under tests/khepera/fake_libkhepera (used when COOP_LIBKHEPERA_DIR is empty and tests are on).
 set(COOP_LIBKHEPERA_DIR "" CACHE PATH "K-Team libkhepera 2.1 (folder with include/ and lib/)")
 
-if(COOP_LIBKHEPERA_DIR)
+# COOP_LIBKHEPERA_IMPL=sim: the simulator's libkhepera (platform/khepera_sim, issue 19).
+set(COOP_LIBKHEPERA_IMPL "" CACHE STRING "sim: link the simulator-libkhepera instead")
+if(COOP_LIBKHEPERA_IMPL STREQUAL "sim")
+  add_library(coop_libkhepera INTERFACE)
+  target_link_libraries(coop_libkhepera INTERFACE coop_libkhepera_sim)
+  set(COOP_KHEPERA_IS_FAKE ON)  # not K-Team's: coop-flash refuses it without --allow-test-double
+elseif(COOP_LIBKHEPERA_DIR)
   find_path(COOP_LIBKHEPERA_INCLUDE khepera/khepera.h PATHS ${COOP_LIBKHEPERA_DIR}/include
             NO_DEFAULT_PATH REQUIRED)
   find_library(COOP_LIBKHEPERA_LIBRARY khepera PATHS ${COOP_LIBKHEPERA_DIR}/lib NO_DEFAULT_PATH

@@ -2,5 +2,5 @@
 if(COOP_ROBOT_ONLY)
   return()
 endif()
-add_executable(coop main.cpp options.cpp run.cpp batch.cpp summarize.cpp)
+add_executable(coop main.cpp options.cpp run.cpp run_external.cpp batch.cpp summarize.cpp)
 target_link_libraries(coop PRIVATE coop::trial coop::scenario coop::options)

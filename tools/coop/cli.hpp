@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "coop/sim/scenario_loader.hpp"
+#include "coop/trial/record.hpp"
 
 namespace coop::cli {
 
@@ -33,6 +34,12 @@ struct RunOptions {
   bool quiet = false;
   /// Worker mode (set by `batch`): media go to DIR/plots, nothing is printed but errors.
   bool worker = false;
+  /// --robots-external: the robots are coop-robot processes (linked with the simulator's
+  /// libkhepera) and the world runs at the wall clock's pace (issue 19).
+  bool robots_external = false;
+  std::vector<std::string> robot_command;  ///< --robot-wrapper words, then --robot-exe
+  double pace = 1.0;
+  std::vector<std::string> faults;  ///< --fault KIND:START_S:DURATION_S, as given
 };
 
 struct BatchOptions {
@@ -47,9 +54,14 @@ RunOptions parse_run(const std::vector<std::string>& args);
 BatchOptions parse_batch(const std::vector<std::string>& args);
 
 int cmd_run(const RunOptions& options);
+/// `coop run --robots-external`.
+int cmd_run_external(const RunOptions& options);
 int cmd_batch(const BatchOptions& options, const std::string& self_exe);
 /// Re-makes records.jsonl/.csv, summary.md/.csv and the plots from DIR's per-trial files.
 int cmd_summarize(const std::string& dir);
+
+/// One line of a trial's metrics ("Observer", "truth").
+void print_metrics(const char* source, const trial::MetricSet& metrics);
 
 /// Loads a scenario with overrides; ScenarioError propagates (file:line:column message).
 sim::Scenario load(const std::string& path, const std::vector<sim::Override>& overrides);

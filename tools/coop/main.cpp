@@ -16,13 +16,17 @@ const char kUsage[] =
     "usage:\n"
     "  coop run SCENARIO [--seed N] [--trial K] [--set key=value ...] [--out DIR]\n"
     "                    [--video] [--timelapse] [--overlay] [--quiet]\n"
+    "  coop run SCENARIO --robots-external --robot-exe COOP_ROBOT [--robot-wrapper CMD]\n"
+    "                    [--pace X] [--fault observer|frame|i2c:START_S:DURATION_S] [...]\n"
     "  coop batch SCENARIO... [--trials N] [--seed N] [--set key=value ...] [-j N] [--out DIR]\n"
     "                    [--timelapse-trials M] [--no-progress]\n"
     "  coop summarize DIR\n"
     "\n"
     "The trial seed is the base seed (--seed, default the scenario's experiment.seed) plus the\n"
     "trial index, so `coop run S --trial K` repeats trial K of `coop batch S`.\n"
-    "See docs/experiments.md.\n";
+    "--robots-external runs the robot programs (coop-robot built with\n"
+    "-DCOOP_LIBKHEPERA_IMPL=sim) as processes, the world paced to the wall clock: see\n"
+    "docs/khepera4.md. See docs/experiments.md.\n";
 
 // The path of this executable, so `batch` can start workers of the same build.
 std::string self_exe(const char* argv0) {

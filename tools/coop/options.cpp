@@ -1,4 +1,5 @@
 #include <cerrno>
+#include <cmath>
 #include <cstdlib>
 
 #include "cli.hpp"
@@ -20,6 +21,14 @@ int parse_int(const std::string& opt, const std::string& v, int min) {
   if (n > 1000000 || static_cast<int>(n) < min)
     throw UsageError(opt + ": expected an integer ≥ " + std::to_string(min) + ", got '" + v + "'");
   return static_cast<int>(n);
+}
+
+double parse_positive(const std::string& opt, const std::string& v) {
+  char* end = nullptr;
+  const double x = std::strtod(v.c_str(), &end);
+  if (v.empty() || *end != '\0' || !(x > 0.0) || !std::isfinite(x))
+    throw UsageError(opt + ": expected a positive number, got '" + v + "'");
+  return x;
 }
 
 // Walks argv; handles the options every command shares. Returns false if `a` is not one.
@@ -61,6 +70,7 @@ class Args {
 
 RunOptions parse_run(const std::vector<std::string>& args) {
   RunOptions o;
+  std::string exe;
   Args it(args);
   while (!it.done()) {
     const std::string a = it.next();
@@ -76,8 +86,26 @@ RunOptions parse_run(const std::vector<std::string>& args) {
       o.quiet = true;
     else if (a == "--worker")
       o.worker = o.quiet = true;
+    else if (a == "--robots-external")
+      o.robots_external = true;
+    else if (a == "--robot-exe")
+      exe = it.value(a);
+    else if (a == "--robot-wrapper")
+      o.robot_command.push_back(it.value(a));
+    else if (a == "--pace")
+      o.pace = parse_positive(a, it.value(a));
+    else if (a == "--fault")
+      o.faults.push_back(it.value(a));
     else if (!it.common(a, o.common))
       throw UsageError("run: unknown option '" + a + "'");
+  }
+  if (o.robots_external) {
+    if (exe.empty()) throw UsageError("run: --robots-external needs --robot-exe PATH");
+    if (o.video || o.timelapse || o.overlay)
+      throw UsageError("run: --robots-external makes no media (--video, --timelapse, --overlay)");
+    o.robot_command.push_back(exe);
+  } else if (!exe.empty() || !o.robot_command.empty() || !o.faults.empty()) {
+    throw UsageError("run: --robot-exe, --robot-wrapper and --fault need --robots-external");
   }
   if (o.common.scenarios.size() != 1) throw UsageError("run: expected exactly one scenario file");
   if (o.common.out_dir.empty()) o.common.out_dir = "results/run";

@@ -18,13 +18,6 @@ std::string fmt(double v, const char* unit, int decimals = 2) {
   return buf;
 }
 
-void print_metrics(const char* source, const trial::MetricSet& m) {
-  std::printf("  %-9s time %s  PE %s  AD %s  CAD %s  final distance %s\n", source,
-              fmt(m.completion_time_s, " s").c_str(), fmt(m.path_efficiency, "", 4).c_str(),
-              fmt(m.angular_displacement_deg, "°").c_str(), fmt(m.cumulative_ad_deg, "°").c_str(),
-              fmt(m.final_distance_mm, " mm", 1).c_str());
-}
-
 // A trial that could not run still leaves a record, so a batch never loses it.
 void save_error_record(const sim::Scenario& sc, const RunOptions& o, const std::string& what) {
   trial::TrialOutput out;
@@ -39,7 +32,15 @@ void save_error_record(const sim::Scenario& sc, const RunOptions& o, const std::
 
 }  // namespace
 
+void print_metrics(const char* source, const trial::MetricSet& m) {
+  std::printf("  %-9s time %s  PE %s  AD %s  CAD %s  final distance %s\n", source,
+              fmt(m.completion_time_s, " s").c_str(), fmt(m.path_efficiency, "", 4).c_str(),
+              fmt(m.angular_displacement_deg, "°").c_str(), fmt(m.cumulative_ad_deg, "°").c_str(),
+              fmt(m.final_distance_mm, " mm", 1).c_str());
+}
+
 int cmd_run(const RunOptions& o) {
+  if (o.robots_external) return cmd_run_external(o);
   const sim::Scenario sc = load(o.common.scenarios.front(), o.common.overrides);
   // Fault injection for the batch's crash handling (tests/integration): a worker dies hard.
   if (const char* k = std::getenv("COOP_WORKER_ABORT_TRIAL");

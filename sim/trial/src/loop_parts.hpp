@@ -1,0 +1,77 @@
+// Pieces of the trial loop shared by the in-process trial (trial.cpp) and the wall-clock-paced
+// trial with external robot processes (realtime_trial.cpp). Internal to coop_trial.
+#pragma once
+
+#include <chrono>
+#include <cmath>
+#include <cstdint>
+#include <stdexcept>
+
+#include "coop/platform/types.hpp"
+#include "coop/sim/geometry.hpp"
+#include "coop/sim/render/render_context.hpp"
+#include "coop/sim/scenario.hpp"
+#include "coop/sim/world.hpp"
+#include "coop/trial/record.hpp"
+
+namespace coop::trial {
+
+// Seed streams of one trial: each consumer gets its own, derived from the trial seed.
+enum Stream : std::uint64_t {
+  kPlacement = 0,
+  kWorld = 1,
+  kRender = 2,
+  kFloor = 3,
+  kController = 16
+};
+
+// One OSMesa context per process: creation compiles shaders (tens of ms); trials reuse it.
+inline sim::render::RenderContext& render_context() {
+  static sim::render::RenderContext context;
+  return context;
+}
+
+// A periodic event on the physics step grid: due at steps round(n · physics_hz / rate_hz).
+class StepSchedule {
+ public:
+  StepSchedule(double physics_hz, double rate_hz) : ratio_(physics_hz / rate_hz) {
+    if (!(rate_hz > 0) || !(physics_hz > 0)) throw std::invalid_argument("rates must be positive");
+  }
+  bool due(std::uint64_t step) {
+    if (static_cast<double>(step) + 1e-9 < next_) return false;
+    ++count_;
+    next_ = std::round(static_cast<double>(count_) * ratio_);
+    return true;
+  }
+
+ private:
+  double ratio_;
+  double next_ = 0.0;
+  std::uint64_t count_ = 0;
+};
+
+inline double seconds_since(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+inline std::uint64_t mix_hash(std::uint64_t h, std::uint64_t v) {
+  h ^= v + 0x9E3779B97F4A7C15ull + (h << 6) + (h >> 2);
+  return h;
+}
+
+inline TraceSample sample_of(const sim::Scenario& sc, const sim::WorldSnapshot& snap,
+                             const ObserverPoints& pts) {
+  TraceSample s;
+  s.time_s = snap.time_s;
+  s.marker_a = pts.marker_a;
+  s.marker_b = pts.marker_b;
+  s.goal = pts.goal;
+  s.box = snap.box.pose;
+  const auto m = sim::marker_centres(sc.box, snap.box.pose);
+  s.markers = {sim::Vec2{m[0].x, m[0].y}, sim::Vec2{m[1].x, m[1].y}};
+  s.goal_truth = sim::Vec2{snap.goal.x, snap.goal.y};
+  for (const sim::RobotSnapshot& r : snap.robots) s.robots.push_back(r.pose);
+  return s;
+}
+
+}  // namespace coop::trial

@@ -1,0 +1,124 @@
+// `coop run --robots-external`: one trial with the robot programs in the loop (issue 19).
+#include <csignal>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+
+#include "cli.hpp"
+#include "coop/trial/realtime_trial.hpp"
+
+namespace coop::cli {
+namespace {
+
+std::atomic<bool> interrupted{false};
+
+extern "C" void on_stop_signal(int) {
+  interrupted = true;
+}
+
+// "observer:30:5", "frame:20:2" or "i2c:25:1" (kind, start and duration in simulated seconds).
+void add_fault(const std::string& text, trial::RealtimeFaults& f) {
+  const std::size_t a = text.find(':'), b = text.find(':', a == std::string::npos ? a : a + 1);
+  double start = 0, duration = 0;
+  char* end = nullptr;
+  bool ok = a != std::string::npos && b != std::string::npos;
+  if (ok) {
+    start = std::strtod(text.c_str() + a + 1, &end);
+    ok = end == text.c_str() + b && start >= 0;
+    duration = std::strtod(text.c_str() + b + 1, &end);
+    ok = ok && *end == '\0' && duration > 0;
+  }
+  const std::string kind = ok ? text.substr(0, a) : "";
+  if (kind == "observer") {
+    f.observer_stop_start_s = start;
+    f.observer_stop_duration_s = duration;
+  } else if (kind == "frame") {
+    f.library.frame_stall_start_s = start;
+    f.library.frame_stall_duration_s = duration;
+  } else if (kind == "i2c") {
+    f.library.i2c_fail_start_s = start;
+    f.library.i2c_fail_duration_s = duration;
+  } else {
+    throw UsageError("--fault: expected observer|frame|i2c:START_S:DURATION_S, got '" + text + "'");
+  }
+}
+
+void print_link(const char* name, const trial::LinkCounters& c) {
+  if (!c.parsed) {
+    std::printf(" %s: no status line", name);
+    return;
+  }
+  std::printf(" %s recv %llu ok %llu malformed %llu badkey %llu replayed %llu", name,
+              static_cast<unsigned long long>(c.received),
+              static_cast<unsigned long long>(c.accepted),
+              static_cast<unsigned long long>(c.malformed),
+              static_cast<unsigned long long>(c.unauthenticated),
+              static_cast<unsigned long long>(c.replayed));
+}
+
+void print_report(const trial::RealtimeOutput& out) {
+  const trial::TrialRecord& r = out.trial.record;
+  const trial::RealtimeReport& rt = out.realtime;
+  std::printf("%s trial %d (seed %llu), robots external: %s — %s after %.1f s simulated\n",
+              r.scenario.c_str(), r.trial, static_cast<unsigned long long>(r.seed),
+              trial::to_string(r.outcome), r.stop_reason.c_str(), r.sim_time_s);
+  std::printf(
+      "  pace %.4f simulated s per wall s over %.1f s; worst lag %.1f ms, mean %.2f ms; %d "
+      "slips (%.2f s); startup %.2f s, shutdown %.2f s\n",
+      rt.pace, rt.wall_s, 1e3 * rt.worst_lag_s, 1e3 * rt.mean_lag_s, rt.slips, rt.slipped_s,
+      rt.startup_s, rt.shutdown_s);
+  print_metrics("Observer", r.observer);
+  print_metrics("truth", r.truth);
+  for (const trial::RobotProcessReport& b : rt.robots) {
+    std::printf("  robot %d: exit %d, %s;", b.robot_id, b.exit_code,
+                b.safe_stop ? b.stop_line.c_str() : "NO safe stop logged");
+    print_link("observer", b.observer);
+    print_link("; peers", b.peers);
+    std::printf("; %llu frames, %llu injected I2C errors\n",
+                static_cast<unsigned long long>(b.library.frames),
+                static_cast<unsigned long long>(b.library.i2c_errors));
+  }
+  std::printf("  shutdown %s\n", rt.clean_shutdown() ? "clean" : "NOT clean");
+}
+
+}  // namespace
+
+int cmd_run_external(const RunOptions& o) {
+  const sim::Scenario sc = load(o.common.scenarios.front(), o.common.overrides);
+  const std::string label = trial::scenario_label(sc);
+  const std::string stem = trial::trial_stem(o.common.out_dir, label, o.trial);
+  trial::RealtimeOptions ro;
+  ro.trial.trial = o.trial;
+  ro.trial.base_seed = o.common.seed;
+  ro.robot_command = o.robot_command;
+  // The robot program by its whole path (it is started beside its robot file's folder).
+  if (ro.robot_command.back().find('/') != std::string::npos)
+    ro.robot_command.back() = std::filesystem::absolute(ro.robot_command.back()).string();
+  ro.work_dir = stem + "_robots";
+  ro.pace = o.pace;
+  for (const std::string& f : o.faults) add_fault(f, ro.faults);
+  ro.interrupt = &interrupted;
+  std::signal(SIGINT, on_stop_signal);
+  std::signal(SIGTERM, on_stop_signal);
+
+  const trial::RealtimeOutput out = trial::run_realtime_trial(sc, ro);
+  std::vector<std::string> files = trial::save_trial(out.trial, stem);
+  const std::string rt_path = stem + "_realtime.json";
+  {
+    std::ofstream f(rt_path);
+    f << trial::realtime_report_json(out.realtime) << '\n';
+    if (!f) throw std::runtime_error(rt_path + ": cannot write");
+  }
+  files.push_back(rt_path);
+  if (!o.quiet) {
+    print_report(out);
+    for (const std::string& f : files) std::printf("  wrote %s\n", f.c_str());
+    std::printf("  robot files and logs in %s\n", ro.work_dir.c_str());
+  }
+  if (out.realtime.interrupted) return 130;
+  if (out.trial.record.outcome == trial::Outcome::kError || !out.realtime.clean_shutdown())
+    return 1;
+  return 0;
+}
+
+}  // namespace coop::cli
