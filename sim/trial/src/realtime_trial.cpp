@@ -240,7 +240,8 @@ class RealtimeTrial {
               .string();
       robots.spawn(spec);
     }
-    for (const std::string& w : opt_.robot_command) out_.realtime.robot_command += w + " ";
+    for (const std::string& w : opt_.robot_command)
+      out_.realtime.robot_command += (out_.realtime.robot_command.empty() ? "" : " ") + w;
   }
 
   void wait_for_robots(robot_link::ProcessGroup& robots, robot_link::RobotLinkServer& server) {

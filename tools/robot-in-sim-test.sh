@@ -1,0 +1,57 @@
+#!/usr/bin/env bash
+# The robot program in the loop, end to end (issue 19): both robots are the armhf-static
+# coop-robot, linked with the simulator's libkhepera (COOP_LIBKHEPERA_IMPL=sim), running under
+# qemu-arm; `coop run --robots-external` paces the world to the wall clock and serves them.
+# A ~35 s push to the goal (scenarios/ci_robot_in_loop.yaml). Checks: success, the link
+# counters (Observer points and peer flags accepted, none malformed or with a bad key), every
+# robot's safe stop and exit 0, no process left behind, and under 2 minutes of wall time.
+# Usage: tools/robot-in-sim-test.sh [host-build-dir] [armhf-sim-build-dir]
+#        (defaults build, build-armhf-sim; each is configured and built if needed)
+set -euo pipefail
+cd "$(dirname "$0")/.."
+root=$PWD
+host=$(realpath -m "${1:-build}")
+arm=$(realpath -m "${2:-build-armhf-sim}")
+jobs=${COOP_JOBS:-2}
+qemu=$(command -v qemu-arm-static || command -v qemu-arm || true)
+[ -n "$qemu" ] || { echo "robot-in-sim: needs qemu-arm-static (apt-get install qemu-user-static)" >&2; exit 1; }
+
+[ -f "$host/build.ninja" ] || cmake -S . -B "$host" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo >/dev/null
+cmake --build "$host" --target coop -j "$jobs" >/dev/null
+[ -f "$arm/build.ninja" ] || cmake -S . -B "$arm" -G Ninja -DCMAKE_BUILD_TYPE=Release \
+  -DCMAKE_TOOLCHAIN_FILE="$root/cmake/toolchains/armhf-static.cmake" -DCOOP_ROBOT_ONLY=ON \
+  -DCOOP_BUILD_TESTS=OFF -DCOOP_WERROR=ON -DCOOP_LIBKHEPERA_IMPL=sim >/dev/null
+cmake --build "$arm" --target coop-robot -j "$jobs" >/dev/null
+robot=$arm/tools/robot/coop-robot
+file "$robot" | grep -q "ARM, EABI5" || { echo "robot-in-sim: $robot is not armhf" >&2; exit 1; }
+file "$robot" | grep -q "statically linked" || { echo "robot-in-sim: $robot is not static" >&2; exit 1; }
+
+tmp=$(mktemp -d /tmp/coop-robot-in-sim.XXXXXX)
+trap 'rm -rf "$tmp"' EXIT
+fail() { echo "robot-in-sim: FAIL: $*" >&2; cat "$tmp/run.txt" >&2 || true; exit 1; }
+
+start_ms=$(( $(date +%s%N) / 1000000 ))
+rc=0
+# SIGINT at 120 s: coop stops its robots and reaps them before it exits (status 130).
+timeout --signal=INT --kill-after=15 120 "$host/tools/coop/coop" run scenarios/ci_robot_in_loop.yaml \
+  --robots-external --robot-wrapper "$qemu" --robot-exe "$robot" --out "$tmp" >"$tmp/run.txt" 2>&1 || rc=$?
+wall_ms=$(( $(date +%s%N) / 1000000 - start_ms ))
+[ "$rc" -eq 0 ] || fail "coop run exited with status $rc"
+
+stem=$tmp/trials/ci_robot_in_loop/trial_0
+grep -q '"outcome":"success"' "$stem.json" || fail "the trial did not succeed"
+for f in "${stem}_trace.csv" "${stem}_transitions.csv" "${stem}_realtime.json"; do
+  [ -s "$f" ] || fail "$f missing"
+done
+rt=${stem}_realtime.json
+grep -q '"clean_shutdown": true' "$rt" || fail "not every robot stopped safely with status 0"
+for link in observer peers; do
+  n=$(grep -o "\"$link\": {\"parsed\": true, \"received\": [0-9]*, \"accepted\": [1-9][0-9]*, \"malformed\": 0, \"badkey\": 0" "$rt" | wc -l)
+  [ "$n" -eq 2 ] || fail "$link link counters: want datagrams accepted, none malformed or bad-key, for both robots"
+done
+# No orphan: nothing may still run with the trial's folder on its command line (list only).
+if pgrep -f -- "$tmp" >/dev/null; then fail "processes left behind: $(pgrep -af -- "$tmp")"; fi
+[ "$wall_ms" -lt 120000 ] || fail "took $wall_ms ms wall (limit 120 s)"
+
+grep -E "pace|robot [0-9]:" "$tmp/run.txt"
+echo "robot-in-sim: passed in $((wall_ms / 1000)).$(( (wall_ms % 1000) / 100 )) s wall (two armhf coop-robot under $(basename "$qemu"))"
