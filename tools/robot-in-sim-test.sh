@@ -33,6 +33,7 @@ fail() { echo "robot-in-sim: FAIL: $*" >&2; cat "$tmp/run.txt" >&2 || true; exit
 start_ms=$(( $(date +%s%N) / 1000000 ))
 rc=0
 # SIGINT at 120 s: coop stops its robots and reaps them before it exits (status 130).
+# coop runs itself and the robots under SCHED_RR (its default --rt-priority 5, if allowed).
 timeout --signal=INT --kill-after=15 120 "$host/tools/coop/coop" run scenarios/ci_robot_in_loop.yaml \
   --robots-external --robot-wrapper "$qemu" --robot-exe "$robot" --out "$tmp" >"$tmp/run.txt" 2>&1 || rc=$?
 wall_ms=$(( $(date +%s%N) / 1000000 - start_ms ))

@@ -20,6 +20,7 @@ seed: 7
 initial_state: ready_to_push
 marker_rgb: 255, 0, 128
 camera: off
+watchdog_s: 0.5
 behavior:
   d1d2_threshold_px: 40
   push_min_s: 5
@@ -42,6 +43,7 @@ TEST(RobotFile, ParsesEveryKey) {
   EXPECT_EQ(rf.marker.r, 255);
   EXPECT_EQ(rf.marker.b, 128);
   EXPECT_FALSE(rf.camera);
+  EXPECT_EQ(rf.watchdog_s, 0.5);
   EXPECT_EQ(rf.behavior.d1d2_threshold_px, 40.0);
   EXPECT_EQ(rf.behavior.push_max_s, 8.0);
   EXPECT_EQ(rf.behavior.jerk_pulses, 6);
@@ -52,6 +54,7 @@ TEST(RobotFile, DefaultsAndRequiredKeys) {
   const RobotFile rf = parse_robot_file("robot_id: 0\nkey_file: k\n", "min.robot");
   EXPECT_EQ(rf.log_file, "coop-robot-0.log");
   EXPECT_EQ(rf.tick_hz, 50.0);
+  EXPECT_EQ(rf.watchdog_s, 0.2);
   EXPECT_TRUE(rf.peers.empty());
   EXPECT_THROW(parse_robot_file("key_file: k\n", "x"), RobotFileError);
   EXPECT_THROW(parse_robot_file("robot_id: 1\n", "x"), RobotFileError);
@@ -78,6 +81,7 @@ TEST(RobotFile, ErrorsNameFileLineAndKey) {
       {"robot_id: 1\nkey_file: k\nmarker_rgb: 1, 2\n", 3, "marker_rgb"},
       {"robot_id: 1\nkey_file: k\ninitial_state: dance\n", 3, "initial_state"},
       {"robot_id: 1\nkey_file: k\ntick_hz: 0\n", 3, "tick_hz"},
+      {"robot_id: 1\nkey_file: k\nwatchdog_s: 0.01\n", 3, "watchdog_s"},
       {"robot_id: 1\nkey_file:\n", 2, "key_file"},
       {"robot_id: 1\njust words\n", 2, "just words"},
       {"robot_id: 1\nkey_file: k\nbehavior:\n  push_min_s: 9\n  push_max_s: 5\n", 0, "behavior"},

@@ -1,13 +1,12 @@
 // The simulator-libkhepera against its server: libkhepera's calls on one side, the world on the
-// other, in one process (the library's calls block until the server answers, so they run on a
-// second thread while this one serves and steps the world).
+// other, in one process (the server answers on its own thread; this one steps the world).
 #include <gtest/gtest.h>
 #include <khepera/khepera.h>
 
 #include <atomic>
 #include <chrono>
 #include <cstdlib>
-#include <future>
+#include <mutex>
 #include <thread>
 
 #include "../scenario/temp_files.hpp"
@@ -19,7 +18,6 @@ namespace {
 
 using coop::robot_link::LibraryFaults;
 using coop::robot_link::RobotLinkServer;
-using Clock = std::chrono::steady_clock;
 
 // A world with two robots (Exp A), the server on a socket in a temporary folder, and the
 // environment the library reads.
@@ -44,25 +42,23 @@ class SimLibrary : public ::testing::Test {
     ::unsetenv("COOP_SIM_ROBOT");
   }
 
-  // Runs `call` on a thread, serving (and stepping the world `steps` times) until it returns.
-  template <typename F>
-  auto serve(F call, int steps = 0) {
-    auto result = std::async(std::launch::async, call);
-    const auto until = Clock::now() + std::chrono::seconds(20);
-    while (result.wait_for(std::chrono::seconds(0)) != std::future_status::ready &&
-           Clock::now() < until) {
-      server_->serve_until(Clock::now() + std::chrono::milliseconds(2));
-      if (steps > 0) {
+  void step_world(int steps) {
+    for (int i = 0; i < steps; ++i) {
+      {
+        std::lock_guard<std::mutex> lock(server_->world_mutex());
         world_->step();
-        server_->release_due_frames();
-        --steps;
       }
+      server_->release_due_frames();
     }
-    return result.get();
+  }
+
+  coop::sim::Pose2 robot_pose(int i) {
+    std::lock_guard<std::mutex> lock(server_->world_mutex());
+    return world_->snapshot().robots[static_cast<std::size_t>(i)].pose;
   }
 
   knet_dev_t* open_dspic() {
-    EXPECT_EQ(serve([] { return kh4_init(0, nullptr); }), 0);
+    EXPECT_EQ(kh4_init(0, nullptr), 0);
     knet_dev_t* dev = knet_open("Khepera4:dsPic", KNET_BUS_I2C, 0, nullptr);
     EXPECT_NE(dev, nullptr);
     return dev;
@@ -88,19 +84,19 @@ TEST_F(SimLibrary, WheelCommandsDriveTheWorldsRobot) {
   knet_dev_t* dev = open_dspic();
   EXPECT_TRUE(server_->connected(1, false));
   EXPECT_FALSE(server_->connected(0, false));
-  const double y0 = world_->snapshot().robots[1].pose.y;
-  EXPECT_EQ(serve([dev] { return kh4_SetMode(kh4RegSpeedProfile, dev); }), 0);
+  const double y0 = robot_pose(1).y;
+  EXPECT_EQ(kh4_SetMode(kh4RegSpeedProfile, dev), 0);
   // Backwards (away from the box it faces), 150 units ≈ 0.1 m/s for 1 s of world time.
-  EXPECT_EQ(serve([dev] { return kh4_set_speed(-150, -150, dev); }), 0);
-  for (int i = 0; i < 100; ++i) world_->step();
-  const double y1 = world_->snapshot().robots[1].pose.y;
+  EXPECT_EQ(kh4_set_speed(-150, -150, dev), 0);
+  step_world(100);
+  const double y1 = robot_pose(1).y;
   EXPECT_LT(y1, y0 - 0.03);  // it faces +y (90°) and reversed
   // Idle mode stops the motors whatever speed was set.
-  EXPECT_EQ(serve([dev] { return kh4_SetMode(kh4RegIdle, dev); }), 0);
-  for (int i = 0; i < 100; ++i) world_->step();
-  const double y2 = world_->snapshot().robots[1].pose.y;
-  for (int i = 0; i < 50; ++i) world_->step();
-  EXPECT_NEAR(world_->snapshot().robots[1].pose.y, y2, 1e-3);
+  EXPECT_EQ(kh4_SetMode(kh4RegIdle, dev), 0);
+  step_world(100);
+  const double y2 = robot_pose(1).y;
+  step_world(50);
+  EXPECT_NEAR(robot_pose(1).y, y2, 1e-3);
   knet_close(dev);
 }
 
@@ -108,7 +104,7 @@ TEST_F(SimLibrary, ProximityAndBatteryFollowKTeamsLayout) {
   start();
   knet_dev_t* dev = open_dspic();
   char ir[24] = {};
-  EXPECT_EQ(serve([&] { return kh4_proximity_ir(ir, dev); }), 0);
+  EXPECT_EQ(kh4_proximity_ir(ir, dev), 0);
   auto le16 = [&ir](int i) {
     return static_cast<unsigned char>(ir[2 * i]) | static_cast<unsigned char>(ir[2 * i + 1]) << 8;
   };
@@ -117,7 +113,7 @@ TEST_F(SimLibrary, ProximityAndBatteryFollowKTeamsLayout) {
   EXPECT_LT(le16(7), le16(3));
   for (int i = 8; i < 12; ++i) EXPECT_EQ(le16(i), 700);  // ground sensors
   char battery[12] = {};
-  EXPECT_EQ(serve([&] { return kh4_battery_status(battery, dev); }), 0);
+  EXPECT_EQ(kh4_battery_status(battery, dev), 0);
   EXPECT_EQ(static_cast<unsigned char>(battery[3]), 80);  // percent
   EXPECT_EQ(kh4_set_speed(1, 1, nullptr), 58);            // null handle
   knet_close(dev);
@@ -130,32 +126,33 @@ TEST_F(SimLibrary, InjectedI2cFailureGivesLibkheperasPositiveCodes) {
   start(f);
   knet_dev_t* dev = open_dspic();
   char ir[24];
-  EXPECT_EQ(serve([&] { return kh4_proximity_ir(ir, dev); }), 55);   // KB_ERROR_KH4RCVERR
-  EXPECT_EQ(serve([&] { return kh4_set_speed(10, 10, dev); }), 56);  // send error
+  EXPECT_EQ(kh4_proximity_ir(ir, dev), 55);   // KB_ERROR_KH4RCVERR
+  EXPECT_EQ(kh4_set_speed(10, 10, dev), 56);  // send error
   EXPECT_EQ(server_->counters(1).i2c_errors, 2u);
-  for (int i = 0; i < 60; ++i) world_->step();  // past the fault
-  EXPECT_EQ(serve([&] { return kh4_proximity_ir(ir, dev); }), 0);
+  step_world(60);  // past the fault
+  EXPECT_EQ(kh4_proximity_ir(ir, dev), 0);
   knet_close(dev);
 }
 
 TEST_F(SimLibrary, CameraAdjustsTheSizeAndReadsThreeFramesOnTheWorldsClock) {
   start();
   unsigned w = 640, h = 480;
-  EXPECT_EQ(serve([&] { return kb_camera_init(&w, &h); }), 3);  // both adjusted
+  EXPECT_EQ(kb_camera_init(&w, &h), 3);  // both adjusted
   EXPECT_EQ(w, 192u);
   EXPECT_EQ(h, 144u);
   std::vector<unsigned char> buf(w * h * 3, 0);
-  EXPECT_LT(serve([&] { return kb_frameRead(buf.data()); }), 0);  // not capturing yet
-  EXPECT_EQ(serve([] { return kb_captureStart(); }), 0);
+  EXPECT_LT(kb_frameRead(buf.data()), 0);  // not capturing yet
+  EXPECT_EQ(kb_captureStart(), 0);
   // While the world stands still the read never completes: it waits for sensor frames.
   std::atomic<bool> done{false};
   std::thread reader([&] {
     kb_frameRead(buf.data());
     done = true;
   });
-  const auto until = Clock::now() + std::chrono::seconds(20);
-  while (server_->counters(1).requests < 4 && Clock::now() < until)  // init, read, start, read
-    server_->serve_until(Clock::now() + std::chrono::milliseconds(5));
+  const auto until = std::chrono::steady_clock::now() + std::chrono::seconds(20);
+  while (server_->counters(1).requests < 4 &&
+         std::chrono::steady_clock::now() < until)  // init, read, start, read
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
   ASSERT_EQ(server_->counters(1).requests, 4u);
   EXPECT_FALSE(done.load());
   // Three frames at 10 Hz from t = 0: the read returns when the world reaches 0.3 s.
@@ -163,19 +160,15 @@ TEST_F(SimLibrary, CameraAdjustsTheSizeAndReadsThreeFramesOnTheWorldsClock) {
   EXPECT_NEAR(due, 3.0 / scenario_.eye.rate_hz, 1e-9);
   double answered_at = -1.0;
   for (int i = 0; i < 60 && answered_at < 0; ++i) {
-    world_->step();
-    server_->release_due_frames();
+    step_world(1);
     if (server_->counters(1).frames == 1) answered_at = world_->time_s();
   }
   reader.join();
   EXPECT_TRUE(done.load());
   EXPECT_NEAR(answered_at, due, 1e-6);
   EXPECT_EQ(buf[0], 77);  // the frame the eye renderer made
-  EXPECT_EQ(serve([] { return kb_captureStop(); }), 0);
-  serve([] {
-    kb_camera_release();
-    return 0;
-  });
+  EXPECT_EQ(kb_captureStop(), 0);
+  kb_camera_release();
 }
 
 TEST(FrameReadDue, ThirdFrameBoundaryAfterTheRequest) {

@@ -20,6 +20,9 @@ TEST(RobotInLoop, TwoCoopRobotProcessesRunAndStopCleanly) {
   coop::trial::RealtimeOptions o;
   o.robot_command = {COOP_ROBOT_ON_SIM};
   o.work_dir = files.path("robots");
+  // The plumbing is under test, not the machine: ctest runs without coop's SCHED_RR, alongside
+  // other tests, so a 0.2 s watchdog could fire on a busy machine.
+  o.robot_watchdog_s = 2.0;
   const auto out = coop::trial::run_realtime_trial(short_push(6.0), o);
   const auto& rt = out.realtime;
   EXPECT_NEAR(rt.sim_s, 6.0, 0.02);

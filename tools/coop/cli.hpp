@@ -39,6 +39,8 @@ struct RunOptions {
   bool robots_external = false;
   std::vector<std::string> robot_command;  ///< --robot-wrapper words, then --robot-exe
   double pace = 1.0;
+  double robot_watchdog_s = 0.2;
+  int rt_priority = 5;  ///< SCHED_RR priority of the simulator and its robots; 0: normal
   std::vector<std::string> faults;  ///< --fault KIND:START_S:DURATION_S, as given
 };
 

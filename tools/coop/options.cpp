@@ -94,6 +94,10 @@ RunOptions parse_run(const std::vector<std::string>& args) {
       o.robot_command.push_back(it.value(a));
     else if (a == "--pace")
       o.pace = parse_positive(a, it.value(a));
+    else if (a == "--rt-priority")
+      o.rt_priority = parse_int(a, it.value(a), 0);
+    else if (a == "--robot-watchdog-s")
+      o.robot_watchdog_s = parse_positive(a, it.value(a));
     else if (a == "--fault")
       o.faults.push_back(it.value(a));
     else if (!it.common(a, o.common))

@@ -1,6 +1,10 @@
 // `coop run --robots-external`: one trial with the robot programs in the loop (issue 19).
+#include <sched.h>
+
+#include <cerrno>
 #include <csignal>
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 
@@ -43,6 +47,27 @@ void add_fault(const std::string& text, trial::RealtimeFaults& f) {
   }
 }
 
+// Round-robin real-time scheduling for this process; the threads and robot processes it starts
+// afterwards inherit it. On a shared PC normal scheduling stalls a process for 200 ms and more
+// (measured here under a load of 9 on 2 cores: lags of 0.2–0.5 s, robot watchdogs firing;
+// with SCHED_RR 5: a worst lag of 11 ms). The processes sleep almost all the time, and the
+// kernel's RT throttling keeps 5 % of the CPU for everything else.
+std::string set_realtime_scheduling(int priority) {
+  if (priority <= 0) return "normal (--rt-priority 0)";
+  const int max = sched_get_priority_max(SCHED_RR);
+  sched_param p{};
+  p.sched_priority = std::min(priority, max);
+  if (sched_setscheduler(0, SCHED_RR, &p) != 0) {
+    const std::string why = std::strerror(errno);
+    std::fprintf(stderr,
+                 "coop: warning: cannot use SCHED_RR (%s): normal scheduling, robot watchdogs "
+                 "may fire on a busy machine (see --robot-watchdog-s)\n",
+                 why.c_str());
+    return "normal (SCHED_RR refused: " + why + ")";
+  }
+  return "SCHED_RR " + std::to_string(p.sched_priority);
+}
+
 void print_link(const char* name, const trial::LinkCounters& c) {
   if (!c.parsed) {
     std::printf(" %s: no status line", name);
@@ -64,9 +89,9 @@ void print_report(const trial::RealtimeOutput& out) {
               trial::to_string(r.outcome), r.stop_reason.c_str(), r.sim_time_s);
   std::printf(
       "  pace %.4f simulated s per wall s over %.1f s; worst lag %.1f ms, mean %.2f ms; %d "
-      "slips (%.2f s); startup %.2f s, shutdown %.2f s\n",
+      "slips (%.2f s); startup %.2f s, shutdown %.2f s; %s\n",
       rt.pace, rt.wall_s, 1e3 * rt.worst_lag_s, 1e3 * rt.mean_lag_s, rt.slips, rt.slipped_s,
-      rt.startup_s, rt.shutdown_s);
+      rt.startup_s, rt.shutdown_s, rt.scheduling.c_str());
   print_metrics("Observer", r.observer);
   print_metrics("truth", r.truth);
   for (const trial::RobotProcessReport& b : rt.robots) {
@@ -96,12 +121,16 @@ int cmd_run_external(const RunOptions& o) {
     ro.robot_command.back() = std::filesystem::absolute(ro.robot_command.back()).string();
   ro.work_dir = stem + "_robots";
   ro.pace = o.pace;
+  ro.robot_watchdog_s = o.robot_watchdog_s;
   for (const std::string& f : o.faults) add_fault(f, ro.faults);
   ro.interrupt = &interrupted;
   std::signal(SIGINT, on_stop_signal);
   std::signal(SIGTERM, on_stop_signal);
 
-  const trial::RealtimeOutput out = trial::run_realtime_trial(sc, ro);
+  // Before any thread exists (OSMesa's, the server's), so that all of them inherit it.
+  const std::string scheduling = set_realtime_scheduling(o.rt_priority);
+  trial::RealtimeOutput out = trial::run_realtime_trial(sc, ro);
+  out.realtime.scheduling = scheduling;
   std::vector<std::string> files = trial::save_trial(out.trial, stem);
   const std::string rt_path = stem + "_realtime.json";
   {

@@ -27,7 +27,7 @@ const char* kUsage =
     "\n"
     "Runs the cooperative box-pushing behaviours on this Khepera IV until SIGINT/SIGTERM\n"
     "(or duration_s), then stops safely: wheels 0, idle mode, LEDs off, camera released.\n"
-    "A watchdog does the same if no control tick happens for 200 ms.\n"
+    "A watchdog does the same if no control tick happens for watchdog_s (200 ms).\n"
     "  --check   only validate ROBOT_FILE and its key file, then exit\n"
     "Exit status: 0 normal stop, 1 runtime error, 2 bad robot file or usage, 3 watchdog.\n"
     "See docs/khepera4.md for the robot-file keys.\n";
@@ -94,6 +94,7 @@ int run(const coop::RobotFile& rf) {
 
   khepera::KheperaConfig config;
   config.use_camera = rf.camera;
+  config.watchdog_timeout_s = rf.watchdog_s;
   khepera::KheperaRobot robot(config, clock);
   robot.led().set(rf.marker);
   khepera::BatteryStatus battery;
@@ -121,7 +122,9 @@ int run(const coop::RobotFile& rf) {
       break;
     }
     if (robot.watchdog_tripped()) {
-      log.line(now_s, "WATCHDOG: no control tick for 200 ms; robot stopped");
+      std::ostringstream w;
+      w << "WATCHDOG: no control tick for " << rf.watchdog_s << " s; robot stopped";
+      log.line(now_s, w.str());
       return 3;
     }
     robot.control_tick(now_s);

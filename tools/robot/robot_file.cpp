@@ -26,10 +26,10 @@ std::string strip_comment(const std::string& s) {
 }
 
 bool known_top_key(const std::string& key) {
-  static const char* const kKeys[] = {"robot_id",    "key_file", "observer_listen", "observer_host",
-                                      "peer_listen", "peers",    "log_file",        "tick_hz",
-                                      "duration_s",  "seed",     "initial_state",   "marker_rgb",
-                                      "camera"};
+  static const char* const kKeys[] = {
+      "robot_id",      "key_file",   "observer_listen", "observer_host", "peer_listen",
+      "peers",         "log_file",   "tick_hz",         "duration_s",    "seed",
+      "initial_state", "marker_rgb", "camera",          "watchdog_s"};
   for (const char* k : kKeys) {
     if (key == k) return true;
   }
@@ -126,6 +126,9 @@ class Parser {
       rf.marker.b = static_cast<std::uint8_t>(channel[2]);
     } else if (key == "camera") {
       rf.camera = boolean(key, v);
+    } else if (key == "watchdog_s") {
+      rf.watchdog_s = number(key, v);
+      if (rf.watchdog_s < 0.05 || rf.watchdog_s > 5.0) fail(key, "must be within [0.05, 5] s");
     } else {
       fail(key, "unknown key");
     }

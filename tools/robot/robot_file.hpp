@@ -41,6 +41,8 @@ struct RobotFile {
   BehaviorState initial_state = BehaviorState::kSearch;
   Rgb8 marker{0, 0, 255};  ///< top LED colour the Observer tracks
   bool camera = true;      ///< false: no camera (bench tests)
+  /// No control tick for this long → safe stop (a simulator on a busy PC may need more).
+  double watchdog_s = 0.2;
   BehaviorParams behavior;
 };
 

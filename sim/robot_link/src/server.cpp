@@ -6,10 +6,13 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <atomic>
 #include <cerrno>
 #include <cmath>
 #include <cstring>
+#include <list>
 #include <stdexcept>
+#include <thread>
 
 #include "coop/khepera_sim/protocol.hpp"
 #include "coop/platform/units.hpp"
@@ -93,17 +96,47 @@ struct RobotLinkServer::Impl {
   EyeFn eye;
   LibraryFaults faults;
   int listen_fd = -1;
+  // Guards the world and everything below (the server thread and the owner share them).
+  mutable std::mutex mutex;
   std::vector<Robot> robots;
-  std::vector<Conn> conns;
+  std::list<Conn> conns;  // a list: the owner's frame replies never see a moved Conn
   bool stall_used = false;
+  bool draining = false;
   ImageRgb frame;
+  std::atomic<bool> quit{false};
+  std::thread thread;
 
   Impl(sim::World& w, EyeFn e, LibraryFaults f)
       : world(w), eye(std::move(e)), faults(f), robots(static_cast<std::size_t>(w.robot_count())) {}
 
   ~Impl() {
+    quit = true;
+    if (thread.joinable()) thread.join();
     for (Conn& c : conns) ::close(c.fd);
     if (listen_fd >= 0) ::close(listen_fd);
+  }
+
+  // The server thread: waits for requests (waking every 20 ms to see `quit`) and answers them.
+  void run() {
+    while (!quit) {
+      std::vector<pollfd> fds;
+      std::vector<Conn*> order;
+      {
+        std::lock_guard<std::mutex> lock(mutex);
+        fds.push_back(pollfd{listen_fd, POLLIN, 0});
+        for (Conn& c : conns) {
+          fds.push_back(pollfd{c.fd, POLLIN, 0});
+          order.push_back(&c);
+        }
+      }
+      const int n = ::poll(fds.data(), fds.size(), 20);
+      if (n <= 0) continue;  // timeout or EINTR
+      std::lock_guard<std::mutex> lock(mutex);
+      for (std::size_t i = 1; i < fds.size(); ++i)
+        if (fds[i].revents != 0 && order[i - 1]->fd >= 0) read_from(*order[i - 1], draining);
+      conns.remove_if([](const Conn& c) { return c.fd < 0; });
+      if (fds[0].revents != 0) accept_new();
+    }
   }
 
   void reply(Conn& c, std::int32_t status, const void* data = nullptr, std::size_t size = 0) {
@@ -313,6 +346,7 @@ RobotLinkServer::RobotLinkServer(const std::string& socket_path, sim::World& wor
       ::bind(impl_->listen_fd, reinterpret_cast<sockaddr*>(&addr), sizeof addr) != 0 ||
       ::listen(impl_->listen_fd, 16) != 0)
     throw std::runtime_error(socket_path + ": cannot listen: " + std::strerror(errno));
+  impl_->thread = std::thread([m = impl_.get()] { m->run(); });
 }
 
 RobotLinkServer::~RobotLinkServer() {
@@ -320,36 +354,22 @@ RobotLinkServer::~RobotLinkServer() {
   ::unlink(path_.c_str());
 }
 
-void RobotLinkServer::serve_until(std::chrono::steady_clock::time_point deadline) {
-  Impl& m = *impl_;
-  for (;;) {
-    std::vector<pollfd> fds;
-    fds.push_back(pollfd{m.listen_fd, POLLIN, 0});
-    for (const Impl::Conn& c : m.conns) fds.push_back(pollfd{c.fd, POLLIN, 0});
-    const auto left = deadline - std::chrono::steady_clock::now();
-    const long ns = std::max<long>(
-        0, static_cast<long>(std::chrono::duration_cast<std::chrono::nanoseconds>(left).count()));
-    timespec ts{ns / 1000000000L, ns % 1000000000L};
-    const int n = ::ppoll(fds.data(), fds.size(), &ts, nullptr);
-    if (n < 0 && errno != EINTR)
-      throw std::runtime_error(std::string("ppoll: ") + std::strerror(errno));
-    if (n > 0) {
-      for (std::size_t i = 1; i < fds.size(); ++i)
-        if (fds[i].revents != 0) m.read_from(m.conns[i - 1], draining_);
-      if (fds[0].revents != 0) m.accept_new();
-      m.conns.erase(std::remove_if(m.conns.begin(), m.conns.end(),
-                                   [](const Impl::Conn& c) { return c.fd < 0; }),
-                    m.conns.end());
-    }
-    if (ns == 0 || std::chrono::steady_clock::now() >= deadline) return;
-  }
+std::mutex& RobotLinkServer::world_mutex() {
+  return impl_->mutex;
+}
+
+void RobotLinkServer::set_draining() {
+  std::lock_guard<std::mutex> lock(impl_->mutex);
+  impl_->draining = true;
 }
 
 void RobotLinkServer::release_due_frames() {
+  std::lock_guard<std::mutex> lock(impl_->mutex);
   const double now = impl_->world.time_s();
+  const bool draining = impl_->draining;
   for (Impl::Conn& c : impl_->conns) {
-    if (c.fd < 0 || !c.frame_pending || (!draining_ && now + 1e-9 < c.frame_due_s)) continue;
-    if (draining_) {
+    if (c.fd < 0 || !c.frame_pending || (!draining && now + 1e-9 < c.frame_due_s)) continue;
+    if (draining) {
       c.frame_pending = false;
       impl_->reply(c, ks::kFrameReadError);
     } else {
@@ -359,11 +379,13 @@ void RobotLinkServer::release_due_frames() {
 }
 
 bool RobotLinkServer::connected(int index, bool camera) const {
+  std::lock_guard<std::mutex> lock(impl_->mutex);
   const Impl::Robot& r = impl_->robots.at(static_cast<std::size_t>(index));
   return r.dspic && (!camera || r.camera);
 }
 
-const RobotLinkCounters& RobotLinkServer::counters(int index) const {
+RobotLinkCounters RobotLinkServer::counters(int index) const {
+  std::lock_guard<std::mutex> lock(impl_->mutex);
   return impl_->robots.at(static_cast<std::size_t>(index)).counters;
 }
 

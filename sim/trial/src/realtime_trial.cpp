@@ -6,6 +6,7 @@
 #include <memory>
 #include <sstream>
 #include <stdexcept>
+#include <thread>
 
 #include "coop/net/link.hpp"
 #include "coop/observer/detector.hpp"
@@ -75,7 +76,7 @@ struct RobotEndpoints {
 
 std::string robot_file_text(const sim::Scenario& sc, std::size_t i,
                             const std::vector<RobotEndpoints>& ports, std::uint64_t seed,
-                            bool docked, const fs::path& log_dir) {
+                            bool docked, const fs::path& log_dir, double watchdog_s) {
   const sim::RobotConfig& rc = sc.robots[i];
   std::ostringstream o;
   o << "# written by coop run --robots-external for robot " << rc.id << "\n"
@@ -94,7 +95,7 @@ std::string robot_file_text(const sim::Scenario& sc, std::size_t i,
     << "tick_hz: " << sc.timing.control_hz << "\nduration_s: 0\nseed: " << seed << "\n"
     << "initial_state: " << (docked ? "reposition" : "search") << "\n"
     << "marker_rgb: " << int(rc.top_led.r) << ", " << int(rc.top_led.g) << ", " << int(rc.top_led.b)
-    << "\ncamera: on\n"
+    << "\ncamera: on\nwatchdog_s: " << watchdog_s << "\n"
     << behavior_block(sc.behavior);
   return o.str();
 }
@@ -179,7 +180,7 @@ class RealtimeTrial {
     wait_for_robots(robots, server);
     out_.realtime.startup_s = seconds_since(spawn_wall_);
     loop(robots, server, publisher, wall);
-    finish_trial();
+    finish_trial(server.world_mutex());
     shut_down(robots, server);
     report_robots(server);
     out_.trial.record.wall_time_s = seconds_since(wall_start);
@@ -213,11 +214,15 @@ class RealtimeTrial {
     for (std::size_t i = 0; i < sc_.robots.size(); ++i)
       ports_.push_back(RobotEndpoints{p[2 * i], p[2 * i + 1]});
     for (std::size_t i = 0; i < sc_.robots.size(); ++i) {
-      const fs::path file =
-          fs::path(opt_.work_dir) / ("robot" + std::to_string(sc_.robots[i].id) + ".robot");
+      const std::string name = "robot" + std::to_string(sc_.robots[i].id);
+      const fs::path file = fs::path(opt_.work_dir) / (name + ".robot");
+      // coop-robot appends to its log; this trial's log must hold this trial only.
+      fs::remove(dir / (name + ".log"));
+      fs::remove(dir / (name + ".out"));
       // Robot files take seeds below 2^31: the controller seed is folded into that range.
       const std::uint64_t seed = derive_seed(seed_, kController + i) & 0x7FFFFFFFu;
-      write_file(file, robot_file_text(sc_, i, ports_, seed, placement_.docked, dir));
+      write_file(file, robot_file_text(sc_, i, ports_, seed, placement_.docked, dir,
+                                       opt_.robot_watchdog_s));
       robot_files_.push_back(file.string());
     }
   }
@@ -259,7 +264,7 @@ class RealtimeTrial {
       if (SteadyClock::now() > until)
         throw std::runtime_error("the robots did not connect within " +
                                  std::to_string(opt_.startup_timeout_s) + " s");
-      server.serve_until(SteadyClock::now() + std::chrono::milliseconds(10));
+      std::this_thread::sleep_for(std::chrono::milliseconds(10));
     }
   }
 
@@ -275,8 +280,14 @@ class RealtimeTrial {
            now < f.observer_stop_start_s + f.observer_stop_duration_s;
   }
 
-  void observer_frame(net::ObserverPublisher& publisher, const net::Clock& wall) {
-    const sim::WorldSnapshot snap = world_.snapshot();
+  void observer_frame(std::mutex& world_mutex, net::ObserverPublisher& publisher,
+                      const net::Clock& wall) {
+    sim::WorldSnapshot snap;
+    {
+      std::lock_guard<std::mutex> lock(world_mutex);
+      snap = world_.snapshot();
+      hash_ = mix_hash(hash_, world_.state_hash());
+    }
     const double captured = wall();
     renderer_.render_overhead(snap, frame_);
     last_ = detector_.detect(frame_, ++seq_, snap.time_s);
@@ -284,7 +295,6 @@ class RealtimeTrial {
     ObserverPoints pts = last_.points();
     if (pts.marker_a.valid && pts.marker_b.valid && pts.goal.valid) ++valid_frames_;
     out_.trial.trace.samples.push_back(sample_of(sc_, snap, pts));
-    hash_ = mix_hash(hash_, world_.state_hash());
     pts.stamp_s = captured;  // on the publisher's (wall) clock
     if (!observer_silent(snap.time_s)) publisher.publish(pts);
   }
@@ -292,15 +302,19 @@ class RealtimeTrial {
   // One physics step with what falls due on it; true when the trial is over.
   bool step(robot_link::RobotLinkServer& server, net::ObserverPublisher& publisher,
             const net::Clock& wall) {
-    if (frames_.due(steps_)) observer_frame(publisher, wall);
-    world_.step();
+    if (frames_.due(steps_)) observer_frame(server.world_mutex(), publisher, wall);
+    sim::WorldSnapshot snap;
+    {
+      std::lock_guard<std::mutex> lock(server.world_mutex());
+      world_.step();
+      snap = world_.snapshot();
+    }
     ++steps_;
     server.release_due_frames();
-    const sim::WorldSnapshot snap = world_.snapshot();
     const ObserverPoints latest = have_frame_ ? last_.points() : ObserverPoints{};
     stop_ = check_stop(sc_, snap, have_frame_ ? &latest : nullptr);
     if (stop_.stop) return true;
-    if (world_.time_s() >= sc_.experiment.time_limit_s) {
+    if (snap.time_s >= sc_.experiment.time_limit_s) {
       stop_.reason = "time limit";
       return true;
     }
@@ -339,10 +353,11 @@ class RealtimeTrial {
         next_reap = now + std::chrono::milliseconds(100);
         if (robot_died(robots)) break;
       }
-      server.serve_until(wall_of_step(steps_ + 1));
+      // The server thread answers the robots meanwhile.
+      std::this_thread::sleep_until(wall_of_step(steps_ + 1));
     }
     rt.wall_s = seconds_since(t0_);
-    rt.sim_s = world_.time_s();
+    rt.sim_s = static_cast<double>(steps_) * world_.step_s();
     rt.pace = rt.sim_s / std::max(1e-9, rt.wall_s);
     rt.mean_lag_s = steps_ ? lag_sum / static_cast<double>(steps_) : 0.0;
   }
@@ -359,14 +374,19 @@ class RealtimeTrial {
     return false;
   }
 
-  void finish_trial() {
+  void finish_trial(std::mutex& world_mutex) {
     TrialOutput& out = out_.trial;
     TrialRecord& rec = out.record;
-    const sim::WorldSnapshot end = world_.snapshot();
+    sim::WorldSnapshot end;
+    {
+      std::lock_guard<std::mutex> lock(world_mutex);  // the robots are still running
+      end = world_.snapshot();
+      hash_ = mix_hash(hash_, world_.state_hash());
+    }
     renderer_.render_overhead(end, frame_);
     last_ = detector_.detect(frame_, ++seq_, end.time_s);
     out.trace.samples.push_back(sample_of(sc_, end, last_.points()));
-    hash_ = mix_hash(hash_, world_.state_hash());
+    end_s_ = end.time_s;
     rec.scenario = scenario_label(scenario_);
     rec.scenario_file = scenario_.source_file;
     rec.trial = opt_.trial.trial;
@@ -393,13 +413,12 @@ class RealtimeTrial {
   }
 
   void shut_down(robot_link::ProcessGroup& robots, robot_link::RobotLinkServer& server) {
-    // The robots' safe stop still talks to the dsPIC and joins the camera thread: keep serving.
+    // The robots' safe stop still talks to the dsPIC and joins the camera thread: the server
+    // thread keeps answering until they have exited.
     server.set_draining();
     server.release_due_frames();
     const auto t = SteadyClock::now();
-    robots.terminate_all(opt_.shutdown_grace_s, [&server] {
-      server.serve_until(SteadyClock::now() + std::chrono::milliseconds(10));
-    });
+    robots.terminate_all(opt_.shutdown_grace_s);
     out_.realtime.shutdown_s = seconds_since(t);
     for (int i = 0; i < robots.size(); ++i) exit_codes_.push_back(robots.exit_code(i));
   }
@@ -428,7 +447,7 @@ class RealtimeTrial {
       out_.realtime.robots.push_back(r);
       out_.trial.eye_frames += static_cast<int>(r.library.frames);
     }
-    behaviour_stats(out_.trial.record, per_robot, world_.time_s());
+    behaviour_stats(out_.trial.record, per_robot, end_s_);
   }
 
   const sim::Scenario& scenario_;
@@ -448,6 +467,7 @@ class RealtimeTrial {
   SteadyClock::time_point spawn_wall_, t0_;
   double slipped_s_ = 0.0;
   std::uint64_t steps_ = 0;
+  double end_s_ = 0.0;
 
   cv::Mat frame_;
   observer::Detections last_;
@@ -527,8 +547,9 @@ std::string realtime_report_json(const RealtimeReport& r) {
       << ", \"badkey\": " << c.unauthenticated << ", \"replayed\": " << c.replayed
       << ", \"ignored\": " << c.ignored << "}";
   };
-  o << "{\"robot_command\": \"" << r.robot_command << "\", \"startup_s\": " << r.startup_s
-    << ", \"wall_s\": " << r.wall_s << ", \"sim_s\": " << r.sim_s << ", \"pace\": " << r.pace
+  o << "{\"robot_command\": \"" << r.robot_command << "\", \"scheduling\": \"" << r.scheduling
+    << "\", \"startup_s\": " << r.startup_s << ", \"wall_s\": " << r.wall_s
+    << ", \"sim_s\": " << r.sim_s << ", \"pace\": " << r.pace
     << ", \"worst_lag_s\": " << r.worst_lag_s << ", \"mean_lag_s\": " << r.mean_lag_s
     << ", \"slips\": " << r.slips << ", \"slipped_s\": " << r.slipped_s
     << ", \"shutdown_s\": " << r.shutdown_s

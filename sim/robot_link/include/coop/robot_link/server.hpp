@@ -2,16 +2,18 @@
 // that answers the robot processes' libkhepera calls from the world it owns.
 //
 // Wheel commands and LEDs go into the world; IR readings, eye frames and the battery come back.
-// It never blocks: the wall-clock-paced loop calls serve_until() between physics steps and
-// release_due_frames() after each step. A kb_frameRead is answered when the simulated sensor has
-// delivered its third frame since the request (libkhepera reads three frames and keeps the
-// last), on the world's clock.
+// Requests are served on the server's own thread, so a slow Observer frame on the simulator's
+// main thread never delays a robot's I2C call past its 200 ms watchdog. Every access to the
+// world, by that thread or by the owner, holds world_mutex(). A kb_frameRead is answered by
+// release_due_frames() (the owner calls it after each step, on the thread that owns the OpenGL
+// context) once the simulated sensor has delivered its third frame since the request
+// (libkhepera reads three frames and keeps the last), on the world's clock.
 #pragma once
 
-#include <chrono>
 #include <cstdint>
 #include <functional>
 #include <memory>
+#include <mutex>
 #include <string>
 #include <vector>
 
@@ -48,24 +50,24 @@ class RobotLinkServer {
   RobotLinkServer(const RobotLinkServer&) = delete;
   RobotLinkServer& operator=(const RobotLinkServer&) = delete;
 
-  /// Accepts connections and answers requests until `deadline` (steady clock).
-  void serve_until(std::chrono::steady_clock::time_point deadline);
-  /// Answers the frame reads that are due at the world's current time.
+  /// Held by the server thread while it touches the world; hold it to step or read the world.
+  std::mutex& world_mutex();
+  /// Answers the frame reads that are due at the world's current time (renders their eyes).
+  /// Takes world_mutex() itself.
   void release_due_frames();
   /// From now on frame reads fail at once, as a stopped stream's would (shutdown: the robots
   /// join their camera thread).
-  void set_draining() { draining_ = true; }
+  void set_draining();
 
   /// True once robot `index` has opened its dsPIC and (if `camera`) its camera channel.
   bool connected(int index, bool camera) const;
-  const RobotLinkCounters& counters(int index) const;
+  RobotLinkCounters counters(int index) const;
   const std::string& socket_path() const { return path_; }
 
  private:
   struct Impl;
   std::unique_ptr<Impl> impl_;
   std::string path_;
-  bool draining_ = false;
 };
 
 /// kh4_proximity_ir's 24 bytes for a ring reading and four ground values (little-endian).

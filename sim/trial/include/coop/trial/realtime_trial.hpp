@@ -40,6 +40,9 @@ struct RealtimeOptions {
   double max_lag_s = 0.25;          ///< beyond this the schedule slips instead of catching up
   double startup_timeout_s = 30.0;  ///< for every robot to open its dsPIC and camera
   double shutdown_grace_s = 5.0;    ///< SIGTERM → exit, before SIGKILL
+  /// The robots' watchdog (robot file watchdog_s). The robot's own 0.2 s by default; a busy PC
+  /// that stalls processes for longer than that needs more (docs/khepera4.md §9).
+  double robot_watchdog_s = 0.2;
   RealtimeFaults faults;
   const std::atomic<bool>* interrupt = nullptr;  ///< set (by a signal handler) to stop early
 };
@@ -63,6 +66,7 @@ struct RobotProcessReport {
 
 struct RealtimeReport {
   std::string robot_command;
+  std::string scheduling;  ///< how the simulator and robots were scheduled (set by the caller)
   double startup_s = 0.0;  ///< spawn until every robot had connected
   double wall_s = 0.0;     ///< paced part: the world's first step to its last
   double sim_s = 0.0;
