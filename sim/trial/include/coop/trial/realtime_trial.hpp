@@ -9,7 +9,9 @@
 // until the world has caught up, so a short stall (a slow frame, a busy machine) changes nothing
 // of the simulated-to-wall relation. A lag beyond max_lag_s is not caught up: the schedule slips
 // by it (simulated time falls behind the wall by that much, counted). Pace, worst lag and slips
-// are reported. The trace, record and metrics are those of an in-process trial.
+// are reported. The robots are served on the server's own thread, so Observer frames never hold
+// up their I2C calls; against a busy machine, `coop` runs all of it under SCHED_RR. The trace,
+// record and metrics are those of an in-process trial.
 #pragma once
 
 #include <atomic>
