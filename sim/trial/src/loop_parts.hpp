@@ -9,10 +9,13 @@
 
 #include "coop/platform/types.hpp"
 #include "coop/sim/geometry.hpp"
+#include "coop/sim/render/camera_model.hpp"
 #include "coop/sim/render/render_context.hpp"
 #include "coop/sim/scenario.hpp"
 #include "coop/sim/world.hpp"
+#include "coop/trial/placement.hpp"
 #include "coop/trial/record.hpp"
+#include "coop/trial/stop.hpp"
 
 namespace coop::trial {
 
@@ -73,5 +76,16 @@ inline TraceSample sample_of(const sim::Scenario& sc, const sim::WorldSnapshot& 
   for (const sim::RobotSnapshot& r : snap.robots) s.robots.push_back(r.pose);
   return s;
 }
+
+/// The record's fields known before the trial runs: which trial, its seed and placement, sizes.
+/// `scenario` is the file as loaded, `placed` the scenario with the placement applied.
+void fill_record_start(TrialRecord& rec, const sim::Scenario& scenario, const sim::Scenario& placed,
+                       int trial, std::uint64_t seed, const Placement& placement);
+
+/// The record's fields known at the end (not the outcome): stop reason, times, Observer frame
+/// counts and the metrics from the trace.
+void fill_record_end(TrialRecord& rec, const sim::Scenario& placed,
+                     const sim::render::CameraModel& camera, const TrialTrace& trace, double end_s,
+                     const StopCheck& stop, std::uint32_t frames, int valid_frames);
 
 }  // namespace coop::trial

@@ -387,27 +387,12 @@ class RealtimeTrial {
     last_ = detector_.detect(frame_, ++seq_, end.time_s);
     out.trace.samples.push_back(sample_of(sc_, end, last_.points()));
     end_s_ = end.time_s;
-    rec.scenario = scenario_label(scenario_);
-    rec.scenario_file = scenario_.source_file;
-    rec.trial = opt_.trial.trial;
-    rec.seed = seed_;
-    rec.placement_attempts = placement_.attempts;
-    rec.start_box = placement_.box;
-    rec.start_goal = placement_.goal;
-    rec.arena_size = sim::Vec2{sc_.arena.width_m, sc_.arena.length_m};
-    rec.box_size = sim::Vec2{sc_.box.length_m, sc_.box.width_m};
-    rec.goal_size = sim::Vec2{sc_.goal.size_x_m, sc_.goal.size_y_m};
+    fill_record_start(rec, scenario_, sc_, opt_.trial.trial, seed_, placement_);
     rec.outcome = stop_.stop
                       ? Outcome::kSuccess
                       : (died_ || out_.realtime.interrupted ? Outcome::kError : Outcome::kTimeout);
-    rec.stop_reason = stop_.reason;
-    rec.sim_time_s = end.time_s;
-    rec.observer_frames = static_cast<int>(seq_);
-    rec.observer_valid_fraction = seq_ ? static_cast<double>(valid_frames_) / seq_ : 0.0;
-    const TrialMetrics m =
-        compute_trial_metrics(sc_, renderer_.overhead_model(), out.trace, end.time_s, stop_.stop);
-    rec.observer = m.observer;
-    rec.truth = m.truth;
+    fill_record_end(rec, sc_, renderer_.overhead_model(), out.trace, end.time_s, stop_, seq_,
+                    valid_frames_);
     out.physics_steps = steps_;
     out.trajectory_hash = hash_;
   }

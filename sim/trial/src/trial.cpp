@@ -100,16 +100,7 @@ TrialOutput run_trial(const sim::Scenario& scenario, const TrialOptions& opt) {
   double next_timelapse_s = 0.0;
 
   TrialRecord& rec = out.record;
-  rec.scenario = scenario_label(scenario);
-  rec.scenario_file = scenario.source_file;
-  rec.trial = opt.trial;
-  rec.seed = seed;
-  rec.placement_attempts = placement.attempts;
-  rec.start_box = placement.box;
-  rec.start_goal = placement.goal;
-  rec.arena_size = sim::Vec2{sc.arena.width_m, sc.arena.length_m};
-  rec.box_size = sim::Vec2{sc.box.length_m, sc.box.width_m};
-  rec.goal_size = sim::Vec2{sc.goal.size_x_m, sc.goal.size_y_m};
+  fill_record_start(rec, scenario, sc, opt.trial, seed, placement);
 
   StepSchedule control(sc.timing.physics_hz, sc.timing.control_hz);
   StepSchedule frames(sc.timing.physics_hz, sc.observer.rate_hz);
@@ -188,19 +179,8 @@ TrialOutput run_trial(const sim::Scenario& scenario, const TrialOptions& opt) {
   }
 
   rec.outcome = stop.stop ? Outcome::kSuccess : Outcome::kTimeout;
-  rec.stop_reason = stop.reason;
-  rec.sim_time_s = end.time_s;
-  rec.observer_frames = static_cast<int>(seq);
-  rec.observer_valid_fraction = seq ? static_cast<double>(valid_frames) / seq : 0.0;
-  const TrialMetrics metrics =
-      compute_trial_metrics(sc, renderer.overhead_model(), out.trace, end.time_s, stop.stop);
-  rec.observer = metrics.observer;
-  rec.truth = metrics.truth;
-  if (sc.experiment.stop.kind == sim::StopKind::kRobotDocked) {
-    // Exp E is about finding the box, which does not move: only the completion time counts.
-    rec.observer = rec.truth = MetricSet{};
-    rec.observer.completion_time_s = rec.truth.completion_time_s = metrics.truth.completion_time_s;
-  }
+  fill_record_end(rec, sc, renderer.overhead_model(), out.trace, end.time_s, stop, seq,
+                  valid_frames);
 
   // Behaviour statistics, all robots pooled.
   double total = 0.0;
