@@ -49,12 +49,15 @@ TEST(ProcessGroup, ReportsExitCodesAndMissingPrograms) {
 }
 
 TEST(ProcessGroup, TerminateStopsAndReapsEveryChild) {
+  coop::sim::testing::TempFiles files;
+  const std::string ready = files.path("ready");
   ProcessGroup g;
   g.spawn(ProcessSpec{{"sleep", "30"}, {}, ""});
-  // One that ignores SIGTERM: killed after the grace period.
-  g.spawn(ProcessSpec{{"sh", "-c", "trap '' TERM; exec sleep 30"}, {}, ""});
+  // One that ignores SIGTERM (it says when its trap is set): killed after the grace period.
+  g.spawn(ProcessSpec{{"sh", "-c", "trap '' TERM; : > \"$0\"; exec sleep 30", ready}, {}, ""});
   const pid_t a = g.pid(0), b = g.pid(1);
-  ::usleep(100000);  // let the shell install its trap
+  for (int i = 0; i < 2000 && !std::ifstream(ready); ++i) ::usleep(5000);
+  ASSERT_TRUE(std::ifstream(ready).good());
   EXPECT_FALSE(g.reap());
   g.terminate_all(0.5);
   EXPECT_EQ(g.exit_code(0), 128 + SIGTERM);
