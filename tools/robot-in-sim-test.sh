@@ -41,15 +41,18 @@ wall_ms=$(( $(date +%s%N) / 1000000 - start_ms ))
 
 stem=$tmp/trials/ci_robot_in_loop/trial_0
 grep -q '"outcome":"success"' "$stem.json" || fail "the trial did not succeed"
-for f in "${stem}_trace.csv" "${stem}_transitions.csv" "${stem}_realtime.json"; do
+for f in "${stem}_trace.csv" "${stem}_transitions.csv" "${stem}_robots/realtime.json"; do
   [ -s "$f" ] || fail "$f missing"
 done
-rt=${stem}_realtime.json
+rt=${stem}_robots/realtime.json
 grep -q '"clean_shutdown": true' "$rt" || fail "not every robot stopped safely with status 0"
 for link in observer peers; do
   n=$(grep -o "\"$link\": {\"parsed\": true, \"received\": [0-9]*, \"accepted\": [1-9][0-9]*, \"malformed\": 0, \"badkey\": 0" "$rt" | wc -l)
   [ "$n" -eq 2 ] || fail "$link link counters: want datagrams accepted, none malformed or bad-key, for both robots"
 done
+# The trial's files are a normal trial's: coop summarize reads them.
+"$host/tools/coop/coop" summarize "$tmp" >"$tmp/summarize.txt" 2>&1 || fail "coop summarize: $(cat "$tmp/summarize.txt")"
+grep -q '^| ci_robot_in_loop | 1 | 1 |' "$tmp/summary.md" || fail "summary.md does not count the success"
 # No orphan: nothing may still run with the trial's folder on its command line (list only).
 if pgrep -f -- "$tmp" >/dev/null; then fail "processes left behind: $(pgrep -af -- "$tmp")"; fi
 [ "$wall_ms" -lt 120000 ] || fail "took $wall_ms ms wall (limit 120 s)"

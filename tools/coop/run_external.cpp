@@ -132,7 +132,8 @@ int cmd_run_external(const RunOptions& o) {
   trial::RealtimeOutput out = trial::run_realtime_trial(sc, ro);
   out.realtime.scheduling = scheduling;
   std::vector<std::string> files = trial::save_trial(out.trial, stem);
-  const std::string rt_path = stem + "_realtime.json";
+  // Beside the robot files and logs: a trial_*.json in the trial folder would be read as a record.
+  const std::string rt_path = ro.work_dir + "/realtime.json";
   {
     std::ofstream f(rt_path);
     f << trial::realtime_report_json(out.realtime) << '\n';
