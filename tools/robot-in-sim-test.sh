@@ -4,7 +4,8 @@
 # qemu-arm; `coop run --robots-external` paces the world to the wall clock and serves them.
 # A ~35 s push to the goal (scenarios/ci_robot_in_loop.yaml). Checks: success, the link
 # counters (Observer points and peer flags accepted, none malformed or with a bad key), every
-# robot's safe stop and exit 0, no process left behind, and under 2 minutes of wall time.
+# robot's safe stop and exit 0, no process left behind, and under 2 minutes of wall time; then
+# that robots stop safely and exit when the simulator is killed with SIGKILL.
 # Usage: tools/robot-in-sim-test.sh [host-build-dir] [armhf-sim-build-dir]
 #        (defaults build, build-armhf-sim; each is configured and built if needed)
 set -euo pipefail
@@ -56,6 +57,21 @@ grep -q '^| ci_robot_in_loop | 1 | 1 |' "$tmp/summary.md" || fail "summary.md do
 # No orphan: nothing may still run with the trial's folder on its command line (list only).
 if pgrep -f -- "$tmp" >/dev/null; then fail "processes left behind: $(pgrep -af -- "$tmp")"; fi
 [ "$wall_ms" -lt 120000 ] || fail "took $wall_ms ms wall (limit 120 s)"
+
+# A simulator killed outright still leaves no robot: each robot has PR_SET_PDEATHSIG(SIGTERM)
+# and stops safely.
+"$host/tools/coop/coop" run scenarios/ci_robot_in_loop.yaml --robots-external \
+  --robot-wrapper "$qemu" --robot-exe "$robot" --out "$tmp/killed" >"$tmp/killed.txt" 2>&1 &
+sim=$!
+logs=$tmp/killed/trials/ci_robot_in_loop/trial_0_robots
+for _ in $(seq 100); do grep -qs "observer age" "$logs/robot0.log" "$logs/robot1.log" && break; sleep 0.1; done
+kill -KILL "$sim"
+wait "$sim" 2>/dev/null || true
+for _ in $(seq 50); do pgrep -f -- "$tmp/killed" >/dev/null || break; sleep 0.1; done
+if pgrep -f -- "$tmp/killed" >/dev/null; then fail "robots outlived a killed simulator: $(pgrep -af -- "$tmp/killed")"; fi
+for r in 0 1; do
+  tail -n 1 "$logs/robot$r.log" | grep -q "safe stop (signal)" || fail "robot $r did not stop safely when the simulator was killed"
+done
 
 grep -E "pace|robot [0-9]:" "$tmp/run.txt"
 echo "robot-in-sim: passed in $((wall_ms / 1000)).$(( (wall_ms % 1000) / 100 )) s wall (two armhf coop-robot under $(basename "$qemu"))"
