@@ -143,7 +143,8 @@ class Connection {
       lost_locked();
       return kLost;
     }
-    if (out != nullptr)
+    // An error reply carries no payload: the caller's buffer is left as it was.
+    if (out != nullptr && h.length > 0)
       std::memcpy(out, payload_.data(), std::min<std::size_t>(out_size, h.length));
     return h.status;
   }
