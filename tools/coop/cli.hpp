@@ -62,6 +62,10 @@ int cmd_batch(const BatchOptions& options, const std::string& self_exe);
 /// Re-makes records.jsonl/.csv, summary.md/.csv and the plots from DIR's per-trial files.
 int cmd_summarize(const std::string& dir);
 
+/// Writes an error record for a trial that could not run (a batch never loses a trial).
+void save_error_record(const sim::Scenario& scenario, const RunOptions& options,
+                       const std::string& what);
+
 /// One line of a trial's metrics ("Observer", "truth").
 void print_metrics(const char* source, const trial::MetricSet& metrics);
 

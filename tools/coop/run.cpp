@@ -18,6 +18,8 @@ std::string fmt(double v, const char* unit, int decimals = 2) {
   return buf;
 }
 
+}  // namespace
+
 // A trial that could not run still leaves a record, so a batch never loses it.
 void save_error_record(const sim::Scenario& sc, const RunOptions& o, const std::string& what) {
   trial::TrialOutput out;
@@ -29,8 +31,6 @@ void save_error_record(const sim::Scenario& sc, const RunOptions& o, const std::
   out.record.stop_reason = what;
   trial::save_trial(out, trial::trial_stem(o.common.out_dir, out.record.scenario, o.trial));
 }
-
-}  // namespace
 
 void print_metrics(const char* source, const trial::MetricSet& m) {
   std::printf("  %-9s time %s  PE %s  AD %s  CAD %s  final distance %s\n", source,

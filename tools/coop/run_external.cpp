@@ -129,7 +129,13 @@ int cmd_run_external(const RunOptions& o) {
 
   // Before any thread exists (OSMesa's, the server's), so that all of them inherit it.
   const std::string scheduling = set_realtime_scheduling(o.rt_priority);
-  trial::RealtimeOutput out = trial::run_realtime_trial(sc, ro);
+  trial::RealtimeOutput out;
+  try {
+    out = trial::run_realtime_trial(sc, ro);
+  } catch (const std::exception& e) {
+    save_error_record(sc, o, e.what());
+    throw;
+  }
   out.realtime.scheduling = scheduling;
   std::vector<std::string> files = trial::save_trial(out.trial, stem);
   // Beside the robot files and logs: a trial_*.json in the trial folder would be read as a record.
