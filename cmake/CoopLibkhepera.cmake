@@ -5,6 +5,7 @@
 #   ""      COOP_LIBKHEPERA_DIR if set, else the test double when tests are on (default)
 #   dir     K-Team's library in COOP_LIBKHEPERA_DIR
 #   fake    the test double, tests/khepera/fake_libkhepera
+#   sim     the simulator's libkhepera, platform/khepera_sim (coop run --robots-external)
 #   TARGET  any other value: a CMake target with libkhepera 2.1's functions and <khepera/khepera.h>
 #           (for example a build that talks to the simulator); treated as a test double.
 # COOP_LIBKHEPERA_DIR: K-Team's libkhepera-2.1 folder after `make` (its one build-${TARGET_SYSTEM}/
@@ -15,7 +16,7 @@
 # programs: -lv4l2 -ljpeg (libv4l2.a also needs libv4lconvert), -lasound with
 # COOP_LIBKHEPERA_ASOUND, then -lpthread -lm.
 set(COOP_LIBKHEPERA_IMPL "" CACHE STRING
-    "libkhepera to link: empty (auto), dir (COOP_LIBKHEPERA_DIR), fake, or a CMake target")
+    "libkhepera to link: empty (auto), dir (COOP_LIBKHEPERA_DIR), fake, sim, or a CMake target")
 set(COOP_LIBKHEPERA_DIR "" CACHE PATH
     "K-Team libkhepera-2.1 after make (or its build-*/ folder, or include/ + lib/)")
 if(CMAKE_EXE_LINKER_FLAGS MATCHES "(^| )-static( |$)")
@@ -123,6 +124,10 @@ elseif(_coop_impl STREQUAL "fake")
                    ${CMAKE_BINARY_DIR}/fake_libkhepera)
   add_library(coop_libkhepera INTERFACE)
   target_link_libraries(coop_libkhepera INTERFACE coop_fake_libkhepera)
+elseif(_coop_impl STREQUAL "sim")
+  add_library(coop_libkhepera INTERFACE)  # the simulator's libkhepera (platform/khepera_sim)
+  target_link_libraries(coop_libkhepera INTERFACE coop_libkhepera_sim)
+  message(STATUS "libkhepera: the simulator's (platform/khepera_sim)")
 elseif(_coop_impl)
   add_library(coop_libkhepera INTERFACE)
   target_link_libraries(coop_libkhepera INTERFACE ${_coop_impl})

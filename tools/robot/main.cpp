@@ -28,7 +28,7 @@ const char* kUsage =
     "\n"
     "Runs the cooperative box-pushing behaviours on this Khepera IV until SIGINT/SIGTERM\n"
     "(or duration_s), then stops safely: wheels 0, idle mode, LEDs off, camera released.\n"
-    "A watchdog does the same if no control tick happens for 200 ms.\n"
+    "A watchdog does the same if no control tick happens for watchdog_s (200 ms).\n"
     "  --check   only validate ROBOT_FILE and its key file, then exit\n"
     "Exit status: 0 normal stop, 1 runtime error, 2 bad robot file or usage, 3 watchdog,\n"
     "4 repeated I2C failures (the dsPIC stopped answering).\n"
@@ -113,6 +113,7 @@ int run(const coop::RobotFile& rf) {
 
   khepera::KheperaConfig config;
   config.use_camera = rf.camera;
+  config.watchdog_timeout_s = rf.watchdog_s;
   khepera::KheperaRobot robot(config, clock,
                               [&log, &clock](const std::string& l) { log.line(clock(), l); });
   robot.led().set(rf.marker);
@@ -142,7 +143,9 @@ int run(const coop::RobotFile& rf) {
       break;
     }
     if (robot.watchdog_tripped()) {
-      log.line(now_s, "WATCHDOG: no control tick for 200 ms; robot stopped");
+      std::ostringstream w;
+      w << "WATCHDOG: no control tick for " << rf.watchdog_s << " s; robot stopped";
+      log.line(now_s, w.str());
       return 3;
     }
     if (robot.i2c_tripped()) {

@@ -21,69 +21,9 @@
 #include "coop/trial/rng.hpp"
 #include "coop/trial/stop.hpp"
 #include "coop/trial/trial_metrics.hpp"
+#include "loop_parts.hpp"
 
 namespace coop::trial {
-namespace {
-
-// Seed streams of one trial: each consumer gets its own, derived from the trial seed.
-enum Stream : std::uint64_t {
-  kPlacement = 0,
-  kWorld = 1,
-  kRender = 2,
-  kFloor = 3,
-  kController = 16
-};
-
-// One OSMesa context per process: creation compiles shaders (tens of ms); trials reuse it.
-sim::render::RenderContext& render_context() {
-  static sim::render::RenderContext context;
-  return context;
-}
-
-// A periodic event on the physics step grid: due at steps round(n · physics_hz / rate_hz).
-class StepSchedule {
- public:
-  StepSchedule(double physics_hz, double rate_hz) : ratio_(physics_hz / rate_hz) {
-    if (!(rate_hz > 0) || !(physics_hz > 0)) throw std::invalid_argument("rates must be positive");
-  }
-  bool due(std::uint64_t step) {
-    if (static_cast<double>(step) + 1e-9 < next_) return false;
-    ++count_;
-    next_ = std::round(static_cast<double>(count_) * ratio_);
-    return true;
-  }
-
- private:
-  double ratio_;
-  double next_ = 0.0;
-  std::uint64_t count_ = 0;
-};
-
-double seconds_since(std::chrono::steady_clock::time_point t0) {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-}
-
-std::uint64_t mix_hash(std::uint64_t h, std::uint64_t v) {
-  h ^= v + 0x9E3779B97F4A7C15ull + (h << 6) + (h >> 2);
-  return h;
-}
-
-TraceSample sample_of(const sim::Scenario& sc, const sim::WorldSnapshot& snap,
-                      const ObserverPoints& pts) {
-  TraceSample s;
-  s.time_s = snap.time_s;
-  s.marker_a = pts.marker_a;
-  s.marker_b = pts.marker_b;
-  s.goal = pts.goal;
-  s.box = snap.box.pose;
-  const auto m = sim::marker_centres(sc.box, snap.box.pose);
-  s.markers = {sim::Vec2{m[0].x, m[0].y}, sim::Vec2{m[1].x, m[1].y}};
-  s.goal_truth = sim::Vec2{snap.goal.x, snap.goal.y};
-  for (const sim::RobotSnapshot& r : snap.robots) s.robots.push_back(r.pose);
-  return s;
-}
-
-}  // namespace
 
 std::string scenario_label(const sim::Scenario& sc) {
   if (!sc.experiment.name.empty()) return sc.experiment.name;
@@ -96,34 +36,6 @@ std::string trial_stem(const std::string& results_dir, const std::string& label,
           ("trial_" + std::to_string(trial)))
       .string();
 }
-
-namespace {
-
-/// Frames with both markers valid, and the longest run of frames without, seconds (from the
-/// first frame that missed one to the next that had both).
-class ValidityTally {
- public:
-  void add(double time_s, bool both_valid) {
-    ++frames_;
-    if (both_valid) {
-      ++valid_;
-      if (invalid_since_s_ >= 0) longest_s_ = std::max(longest_s_, time_s - invalid_since_s_);
-      invalid_since_s_ = -1;
-    } else if (invalid_since_s_ < 0) {
-      invalid_since_s_ = time_s;
-    } else {
-      longest_s_ = std::max(longest_s_, time_s - invalid_since_s_);
-    }
-  }
-  double fraction() const { return frames_ ? static_cast<double>(valid_) / frames_ : 0.0; }
-  double longest_invalid_s() const { return longest_s_; }
-
- private:
-  int frames_ = 0, valid_ = 0;
-  double invalid_since_s_ = -1, longest_s_ = 0;
-};
-
-}  // namespace
 
 TrialOutput run_trial(const sim::Scenario& scenario, const TrialOptions& opt) {
   const auto wall_start = std::chrono::steady_clock::now();
@@ -189,24 +101,14 @@ TrialOutput run_trial(const sim::Scenario& scenario, const TrialOptions& opt) {
   double next_timelapse_s = 0.0;
 
   TrialRecord& rec = out.record;
-  rec.scenario = scenario_label(scenario);
-  rec.scenario_file = scenario.source_file;
-  rec.trial = opt.trial;
-  rec.seed = seed;
-  rec.placement_attempts = placement.attempts;
-  rec.start_box = placement.box;
-  rec.start_goal = placement.goal;
-  rec.arena_size = sim::Vec2{sc.arena.width_m, sc.arena.length_m};
-  rec.box_size = sim::Vec2{sc.box.length_m, sc.box.width_m};
-  rec.goal_size = sim::Vec2{sc.goal.size_x_m, sc.goal.size_y_m};
+  fill_record_start(rec, scenario, sc, opt.trial, seed, placement);
 
   StepSchedule control(sc.timing.physics_hz, sc.timing.control_hz);
   StepSchedule frames(sc.timing.physics_hz, sc.observer.rate_hz);
   cv::Mat frame;
   observer::Detections last;
   bool have_frame = false;
-  int valid_frames = 0;
-  ValidityTally markers_seen;
+  FrameTally frames_seen;
   std::uint32_t seq = 0;
   std::uint64_t hash = 0;
   StopCheck stop;
@@ -227,8 +129,7 @@ TrialOutput run_trial(const sim::Scenario& scenario, const TrialOptions& opt) {
       const ObserverPoints pts = last.points();
       board.publish(pts);
       if (network) network->publisher().publish(pts);
-      if (pts.marker_a.valid && pts.marker_b.valid && pts.goal.valid) ++valid_frames;
-      markers_seen.add(now, pts.marker_a.valid && pts.marker_b.valid);
+      frames_seen.add(now, pts);
       out.trace.samples.push_back(sample_of(sc, snap, pts));
       hash = mix_hash(hash, world.state_hash());
       if (media && opt.video) {
@@ -274,30 +175,14 @@ TrialOutput run_trial(const sim::Scenario& scenario, const TrialOptions& opt) {
     renderer.render_overhead(end, frame);
     last = detector.detect(frame, ++seq, end.time_s);
     out.trace.samples.push_back(sample_of(sc, end, last.points()));
+    frames_seen.add(end.time_s, last.points());
     hash = mix_hash(hash, world.state_hash());
     if (timelapse) timelapse->add(frame);
   }
 
   rec.outcome = stop.stop ? Outcome::kSuccess : Outcome::kTimeout;
-  rec.stop_reason = stop.reason;
-  rec.sim_time_s = end.time_s;
-  rec.observer_frames = static_cast<int>(seq);
-  rec.observer_valid_fraction = seq ? static_cast<double>(valid_frames) / seq : 0.0;
-  markers_seen.add(end.time_s, last.marker_a.valid && last.marker_b.valid);
-  rec.markers_valid_fraction = markers_seen.fraction();
-  rec.longest_markers_invalid_s = markers_seen.longest_invalid_s();
-  rec.box_moved_m = std::hypot(end.box.pose.x - placement.box.x, end.box.pose.y - placement.box.y);
-  rec.box_turned_deg =
-      std::abs(std::remainder(end.box.pose.theta - placement.box.theta, 2 * M_PI)) * 180 / M_PI;
-  const TrialMetrics metrics =
-      compute_trial_metrics(sc, renderer.overhead_model(), out.trace, end.time_s, stop.stop);
-  rec.observer = metrics.observer;
-  rec.truth = metrics.truth;
-  if (sc.experiment.stop.kind == sim::StopKind::kRobotDocked) {
-    // Exp E is about finding the box, which does not move: only the completion time counts.
-    rec.observer = rec.truth = MetricSet{};
-    rec.observer.completion_time_s = rec.truth.completion_time_s = metrics.truth.completion_time_s;
-  }
+  fill_record_end(rec, sc, renderer.overhead_model(), out.trace, end, placement.box, stop,
+                  frames_seen);
 
   // Behaviour statistics, all robots pooled.
   double total = 0.0;

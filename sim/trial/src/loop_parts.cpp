@@ -1,0 +1,46 @@
+#include "loop_parts.hpp"
+
+#include "coop/trial/trial.hpp"
+#include "coop/trial/trial_metrics.hpp"
+
+namespace coop::trial {
+
+void fill_record_start(TrialRecord& rec, const sim::Scenario& scenario, const sim::Scenario& placed,
+                       int trial, std::uint64_t seed, const Placement& placement) {
+  rec.scenario = scenario_label(scenario);
+  rec.scenario_file = scenario.source_file;
+  rec.trial = trial;
+  rec.seed = seed;
+  rec.placement_attempts = placement.attempts;
+  rec.start_box = placement.box;
+  rec.start_goal = placement.goal;
+  rec.arena_size = sim::Vec2{placed.arena.width_m, placed.arena.length_m};
+  rec.box_size = sim::Vec2{placed.box.length_m, placed.box.width_m};
+  rec.goal_size = sim::Vec2{placed.goal.size_x_m, placed.goal.size_y_m};
+}
+
+void fill_record_end(TrialRecord& rec, const sim::Scenario& sc,
+                     const sim::render::CameraModel& camera, const TrialTrace& trace,
+                     const sim::WorldSnapshot& end, const sim::Pose2& start_box,
+                     const StopCheck& stop, const FrameTally& frames) {
+  const double end_s = end.time_s;
+  rec.stop_reason = stop.reason;
+  rec.sim_time_s = end_s;
+  rec.observer_frames = frames.frames();
+  rec.observer_valid_fraction = frames.all_valid_fraction();
+  rec.markers_valid_fraction = frames.markers_valid_fraction();
+  rec.longest_markers_invalid_s = frames.longest_invalid_s();
+  rec.box_moved_m = std::hypot(end.box.pose.x - start_box.x, end.box.pose.y - start_box.y);
+  rec.box_turned_deg =
+      std::abs(std::remainder(end.box.pose.theta - start_box.theta, 2 * M_PI)) * 180 / M_PI;
+  const TrialMetrics metrics = compute_trial_metrics(sc, camera, trace, end_s, stop.stop);
+  rec.observer = metrics.observer;
+  rec.truth = metrics.truth;
+  if (sc.experiment.stop.kind == sim::StopKind::kRobotDocked) {
+    // Exp E is about finding the box, which does not move: only the completion time counts.
+    rec.observer = rec.truth = MetricSet{};
+    rec.observer.completion_time_s = rec.truth.completion_time_s = metrics.truth.completion_time_s;
+  }
+}
+
+}  // namespace coop::trial
