@@ -16,16 +16,21 @@ namespace {
 #define SKIP_UNDER_SANITIZERS() (void)0
 #endif
 
+// Trial `trial` of a shipped scenario, as `coop run FILE --trial K` runs it.
+TrialOutput shipped_trial(const char* file, int trial) {
+  TrialOptions opt;
+  opt.trial = trial;
+  return run_trial(sim::load_scenario(file), opt);
+}
+
 TEST(ClosedLoop, ExpATrialReachesTheGoalWithinItsTimeLimit) {
   SKIP_UNDER_SANITIZERS();
   // The scenario as shipped: docked start, stop when the box touches the goal.
-  const sim::Scenario sc = sim::load_scenario("scenarios/exp_a.yaml");
-  TrialOptions opt;
-  opt.trial = 0;
-  const TrialOutput out = run_trial(sc, opt);
+  const TrialOutput out = shipped_trial("scenarios/exp_a.yaml", 0);
   EXPECT_EQ(out.record.outcome, Outcome::kSuccess) << out.record.stop_reason;
   EXPECT_EQ(out.record.stop_reason, "box touches goal");
-  EXPECT_LT(out.record.sim_time_s, sc.experiment.time_limit_s);
+  EXPECT_LT(out.record.sim_time_s,
+            sim::load_scenario("scenarios/exp_a.yaml").experiment.time_limit_s);
   // The box went most of the way: the Observer and the truth agree it ended near the goal.
   EXPECT_LT(out.record.truth.final_distance_mm, 600.0);
   EXPECT_GT(out.record.truth.path_efficiency, 0.5);
@@ -47,10 +52,7 @@ TEST(ClosedLoop, ExpCTrialReachesTheGoalAcrossArena2) {
   SKIP_UNDER_SANITIZERS();
   // Arena 2, red cubes, the box from the near corner to the far end: trial 2 (seed 3003) is one
   // the shipped files complete (docs/calibration.md, "Validation"); a few seconds of wall time.
-  const sim::Scenario sc = sim::load_scenario("scenarios/exp_c.yaml");
-  TrialOptions opt;
-  opt.trial = 2;
-  const TrialOutput out = run_trial(sc, opt);
+  const TrialOutput out = shipped_trial("scenarios/exp_c.yaml", 2);
   EXPECT_EQ(out.record.outcome, Outcome::kSuccess) << out.record.stop_reason;
   EXPECT_EQ(out.record.stop_reason, "box centroid within 40 px of goal");
   EXPECT_GT(out.record.box_moved_m, 4.0);  // most of the arena's 6.7 m
@@ -60,10 +62,7 @@ TEST(ClosedLoop, ExpCTrialReachesTheGoalAcrossArena2) {
 TEST(ClosedLoop, ExpELoneRobotDocksWithoutShovingTheBox) {
   SKIP_UNDER_SANITIZERS();
   // Trial 0 (seed 5001): found, approached and docked behind the box, which stays where it was.
-  const sim::Scenario sc = sim::load_scenario("scenarios/exp_e.yaml");
-  TrialOptions opt;
-  opt.trial = 0;
-  const TrialOutput out = run_trial(sc, opt);
+  const TrialOutput out = shipped_trial("scenarios/exp_e.yaml", 0);
   EXPECT_EQ(out.record.outcome, Outcome::kSuccess) << out.record.stop_reason;
   EXPECT_LT(out.record.box_moved_m, 0.02);
   EXPECT_LT(out.record.box_turned_deg, 2.0);
