@@ -188,6 +188,34 @@ TEST_F(KheperaFaultTest, RepeatedI2cFailuresTripTheSafeStop) {
   EXPECT_TRUE(logged("dsPIC calls failed in a row; safe stop"));
 }
 
+TEST_F(KheperaFaultTest, TheSafeStopRetriesSpeedZeroUntilTheBusAnswers) {
+  // The bus fails for the 10 calls that trip the stop and the stop's first two tries: the third
+  // reaches the dsPIC, which would otherwise keep driving at the last speed.
+  KheperaConfig config = no_camera();
+  config.stop_retry_interval_s = 0.001;
+  KheperaRobot robot(config, clock(), sink());
+  fake_khepera::fail(Fn::kh4_set_speed, kI2cSendError, config.max_consecutive_i2c_failures + 2);
+  for (int i = 0; i < config.max_consecutive_i2c_failures; ++i) robot.wheels().set_speeds(0.1, 0.1);
+  ASSERT_TRUE(robot.i2c_tripped());
+  const std::vector<std::string> speeds = calls_starting("kh4_set_speed");
+  ASSERT_GE(speeds.size(), 3u);
+  EXPECT_EQ(speeds.back(), "kh4_set_speed(0,0)");
+  EXPECT_EQ(speeds[speeds.size() - 2], "kh4_set_speed(0,0)");
+  EXPECT_FALSE(logged("never took speed 0"));
+}
+
+TEST_F(KheperaFaultTest, ADeadBusIsReportedAfterTheStopsRetries) {
+  KheperaConfig config = no_camera();
+  config.stop_retry_interval_s = 0.001;
+  KheperaRobot robot(config, clock(), sink());
+  fake_khepera::fail(Fn::kh4_set_speed, kI2cSendError);
+  for (int i = 0; i < config.max_consecutive_i2c_failures; ++i) robot.wheels().set_speeds(0.1, 0.1);
+  ASSERT_TRUE(robot.stopped());
+  EXPECT_EQ(calls_starting("kh4_set_speed(0,0)").size(),
+            static_cast<std::size_t>(config.stop_retries + 1));
+  EXPECT_TRUE(logged("never took speed 0"));
+}
+
 TEST_F(KheperaFaultTest, FailuresOfDifferentCallsCountTogetherAndASuccessResets) {
   KheperaConfig config = no_camera();
   KheperaRobot robot(config, clock(), sink());

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstring>
+#include <thread>
 #include <vector>
 
 #include "coop/platform/units.hpp"
@@ -226,7 +227,13 @@ void KheperaRobot::safe_stop() {
   std::lock_guard<std::mutex> lock(dev_mutex_);
   if (stopped_.exchange(true)) return;
   // Every step runs even if the one before failed: the dsPIC may take the next.
-  dspic_ok_locked("kh4_set_speed(0, 0)", kh4_set_speed(0, 0, dev_));
+  bool wheels_stopped = dspic_ok_locked("kh4_set_speed(0, 0)", kh4_set_speed(0, 0, dev_));
+  for (int i = 0; i < config_.stop_retries && !wheels_stopped; ++i) {
+    std::this_thread::sleep_for(std::chrono::duration<double>(config_.stop_retry_interval_s));
+    wheels_stopped = dspic_ok_locked("kh4_set_speed(0, 0)", kh4_set_speed(0, 0, dev_));
+  }
+  if (!wheels_stopped)
+    log("safe stop: the dsPIC never took speed 0: the wheels may still turn at the last speed");
   dspic_ok_locked("kh4_SetMode(kh4RegIdle)", kh4_SetMode(kh4RegIdle, dev_));
   dspic_ok_locked("kh4_SetRGBLeds(off)", kh4_SetRGBLeds(0, 0, 0, 0, 0, 0, 0, 0, 0, dev_));
   stop_camera_locked();

@@ -63,6 +63,11 @@ struct KheperaConfig {
   /// This many failed dsPIC calls in a row (wheels, IR, LEDs, battery) → safe stop. At 50 Hz
   /// with two calls a tick that is 0.1 s of a dead I2C bus; single glitches are only logged.
   int max_consecutive_i2c_failures = 10;
+  /// A failed kh4_set_speed(0, 0) in the safe stop is tried again this many times,
+  /// stop_retry_interval_s apart (0.3 s in all): the dsPIC keeps its last speed, so a bus that
+  /// comes back within that time must still hear the stop.
+  int stop_retries = 10;
+  double stop_retry_interval_s = 0.03;
 };
 
 /// kb_frameRead reads this many frames per call and returns the last.
