@@ -15,8 +15,12 @@ packages=(
   opencv-doc
 )
 
+# As root it installs directly; otherwise through sudo (a fresh container has root and no sudo).
 SUDO=""
-[ "$(id -u)" -eq 0 ] || SUDO=sudo
+if [ "$(id -u)" -ne 0 ]; then
+  command -v sudo >/dev/null || { echo "install-deps: run as root (no sudo on this machine)" >&2; exit 1; }
+  SUDO=sudo
+fi
 # The armhf cross build (tools/cross-test.sh) links Debian's armhf libsodium (multiarch), and a
 # static libkhepera.a needs libv4l2 and libjpeg as K-Team's programs link them.
 if ! dpkg --print-foreign-architectures | grep -qx armhf; then
