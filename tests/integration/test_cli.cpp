@@ -67,6 +67,16 @@ TEST(Cli, MissingFileUnknownOptionAndBadSetAreErrors) {
   const Result bad_key = run("run scenarios/exp_a.yaml --set box.mass_kgg=1");
   EXPECT_NE(bad_key.exit_code, 0);
   EXPECT_NE(bad_key.output.find("mass_kgg"), std::string::npos) << bad_key.output;
+  // A trial seed past 2^64 − 1 and an empty output folder are errors, not a wrap or a default.
+  const Result wrap = run("run scenarios/exp_a.yaml --seed 18446744073709551615 --trial 1");
+  EXPECT_EQ(wrap.exit_code, 2);
+  EXPECT_NE(wrap.output.find("overflows 64 bits"), std::string::npos) << wrap.output;
+  const Result wrap_batch = run("batch scenarios/exp_a.yaml --seed 18446744073709551614");
+  EXPECT_EQ(wrap_batch.exit_code, 2);
+  EXPECT_NE(wrap_batch.output.find("exp_a.yaml"), std::string::npos) << wrap_batch.output;
+  const Result empty_out = run("run scenarios/exp_a.yaml --out ''");
+  EXPECT_EQ(empty_out.exit_code, 2);
+  EXPECT_NE(empty_out.output.find("--out"), std::string::npos) << empty_out.output;
   EXPECT_NE(run("").exit_code, 0);
   EXPECT_NE(run("frobnicate").exit_code, 0);
   EXPECT_NE(run("summarize /nonexistent/dir").exit_code, 0);

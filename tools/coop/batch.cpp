@@ -173,6 +173,9 @@ int cmd_batch(const BatchOptions& o, const std::string& exe) {
       if (l == label) throw UsageError("batch: two scenarios are both named '" + label + "'");
     labels.push_back(label);
   }
+  for (const sim::Scenario& sc : loaded)
+    check_trial_seeds(o.common.seed.value_or(sc.experiment.seed),
+                      o.trials.value_or(sc.experiment.trials) - 1, sc.source_file);
   for (std::size_t i = 0; i < loaded.size(); ++i) {
     const sim::Scenario& sc = loaded[i];
     // A fresh start for this scenario's trials in the folder.

@@ -70,6 +70,9 @@ void save_error_record(const sim::Scenario& scenario, const RunOptions& options,
 void print_metrics(const char* source, const trial::MetricSet& metrics);
 
 /// Loads a scenario with overrides; ScenarioError propagates (file:line:column message).
+/// Throws UsageError naming `scenario` if base_seed + last_trial does not fit in 64 bits.
+void check_trial_seeds(std::uint64_t base_seed, int last_trial, const std::string& scenario);
+
 sim::Scenario load(const std::string& path, const std::vector<sim::Override>& overrides);
 
 }  // namespace coop::cli

@@ -1,6 +1,7 @@
 #include <cerrno>
 #include <cmath>
 #include <cstdlib>
+#include <limits>
 
 #include "cli.hpp"
 
@@ -53,6 +54,7 @@ class Args {
       c.seed = parse_u64(a, value(a));
     } else if (a == "--out") {
       c.out_dir = value(a);
+      if (c.out_dir.empty()) throw UsageError("--out: expected a folder, got an empty name");
     } else if (!a.empty() && a[0] == '-') {
       return false;
     } else {
@@ -137,6 +139,14 @@ BatchOptions parse_batch(const std::vector<std::string>& args) {
   if (o.common.scenarios.empty()) throw UsageError("batch: expected one or more scenario files");
   if (o.common.out_dir.empty()) o.common.out_dir = "results";
   return o;
+}
+
+void check_trial_seeds(std::uint64_t base_seed, int last_trial, const std::string& scenario) {
+  if (base_seed >
+      std::numeric_limits<std::uint64_t>::max() - static_cast<std::uint64_t>(last_trial))
+    throw UsageError(scenario + ": base seed " + std::to_string(base_seed) + " + trial " +
+                     std::to_string(last_trial) +
+                     " overflows 64 bits (the trial seed is base + index): use a smaller --seed");
 }
 
 sim::Scenario load(const std::string& path, const std::vector<sim::Override>& overrides) {

@@ -42,6 +42,7 @@ void print_metrics(const char* source, const trial::MetricSet& m) {
 int cmd_run(const RunOptions& o) {
   if (o.robots_external) return cmd_run_external(o);
   const sim::Scenario sc = load(o.common.scenarios.front(), o.common.overrides);
+  check_trial_seeds(o.common.seed.value_or(sc.experiment.seed), o.trial, sc.source_file);
   // Fault injection for the batch's crash handling (tests/integration): a worker dies hard.
   if (const char* k = std::getenv("COOP_WORKER_ABORT_TRIAL");
       o.worker && k && std::atoi(k) == o.trial)

@@ -110,6 +110,7 @@ void print_report(const trial::RealtimeOutput& out) {
 
 int cmd_run_external(const RunOptions& o) {
   const sim::Scenario sc = load(o.common.scenarios.front(), o.common.overrides);
+  check_trial_seeds(o.common.seed.value_or(sc.experiment.seed), o.trial, sc.source_file);
   const std::string label = trial::scenario_label(sc);
   const std::string stem = trial::trial_stem(o.common.out_dir, label, o.trial);
   trial::RealtimeOptions ro;
