@@ -49,13 +49,22 @@ PixelPoint find_robot_point(const ObserverPoints& points, int robot_id) {
   return PixelPoint{};
 }
 
+namespace {
+
+/// Signed distance of `p` from the line through the markers, pixels (axis_px > 0).
+double off_axis_px(const ObserverPoints& points, const PixelPoint& p, double axis_px) {
+  return cross_px2(points.marker_a, points.marker_b, p) / axis_px;
+}
+
+}  // namespace
+
 bool robot_on_wrong_side(const ObserverPoints& points, const PixelPoint& robot, double margin_px) {
   const PixelPoint& a = points.marker_a;
   const PixelPoint& b = points.marker_b;
   const double axis_px = distance_px(a, b);
   if (axis_px > 0.0) {
-    const double goal_off = cross_px2(a, b, points.goal) / axis_px;
-    const double robot_off = cross_px2(a, b, robot) / axis_px;
+    const double goal_off = off_axis_px(points, points.goal, axis_px);
+    const double robot_off = off_axis_px(points, robot, axis_px);
     const PixelPoint mid = box_centroid(points);
     const double along = ((robot.x_px - mid.x_px) * (b.x_px - a.x_px) +
                           (robot.y_px - mid.y_px) * (b.y_px - a.y_px)) /
@@ -70,8 +79,8 @@ bool robot_on_wrong_side(const ObserverPoints& points, const PixelPoint& robot, 
 bool docked_on_goal_side(const ObserverPoints& points, const PixelPoint& robot, double margin_px) {
   const double axis_px = distance_px(points.marker_a, points.marker_b);
   if (!(axis_px > 0.0)) return false;
-  const double goal_off = cross_px2(points.marker_a, points.marker_b, points.goal) / axis_px;
-  const double robot_off = cross_px2(points.marker_a, points.marker_b, robot) / axis_px;
+  const double goal_off = off_axis_px(points, points.goal, axis_px);
+  const double robot_off = off_axis_px(points, robot, axis_px);
   return std::fabs(goal_off) > margin_px && std::fabs(robot_off) > margin_px &&
          goal_off * robot_off > 0.0;
 }

@@ -99,9 +99,7 @@ std::array<Blob, 2> split_blob(const cv::Mat& mask, const Blob& blob, double exp
   // Across the axis the blob is one marker wide (variance of a uniform width w: w²/12), so one
   // marker's length along the axis is its expected area over that width.
   const double var_across =
-      (m.mu20 + m.mu02) / m.m00 - (std::cos(phi) * std::cos(phi) * m.mu20 / m.m00 +
-                                   2 * std::cos(phi) * std::sin(phi) * m.mu11 / m.m00 +
-                                   std::sin(phi) * std::sin(phi) * m.mu02 / m.m00);
+      (axis.y * axis.y * m.mu20 - 2 * axis.x * axis.y * m.mu11 + axis.x * axis.x * m.mu02) / m.m00;
   const double width = std::sqrt(12.0 * std::max(var_across, 1.0));
   const double length = expected_area_px2 / width;
   std::array<double, 2> mean{}, count{};

@@ -31,10 +31,14 @@ std::optional<cv::Point2d> FloorMapper::pixel_to_floor(cv::Point2d pixel, double
 }
 
 cv::Point2d FloorMapper::floor_to_pixel(cv::Point3d point_m) const {
-  const std::vector<cv::Point3d> src{point_m};
+  return floor_to_pixels({point_m})[0];
+}
+
+std::vector<cv::Point2d> FloorMapper::floor_to_pixels(
+    const std::vector<cv::Point3d>& points_m) const {
   std::vector<cv::Point2d> px;
-  cv::projectPoints(src, cal_.rvec, cal_.tvec, cal_.camera_matrix, cal_.distortion, px);
-  return px[0];
+  cv::projectPoints(points_m, cal_.rvec, cal_.tvec, cal_.camera_matrix, cal_.distortion, px);
+  return px;
 }
 
 }  // namespace coop::observer

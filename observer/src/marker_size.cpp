@@ -24,19 +24,32 @@ double MarkerSizeMap::area_at(cv::Point2d px) const {
 
 namespace {
 
-/// Projected convex-hull area of a cube of side s centred at c, turned by yaw, pixels².
-double cube_silhouette_px2(const FloorMapper& mapper, cv::Point3d c, double s, double yaw) {
-  const double cy = std::cos(yaw), sy = std::sin(yaw);
-  std::vector<cv::Point2f> corners;
-  for (int i = 0; i < 8; ++i) {
-    const double u = ((i & 1) ? 0.5 : -0.5) * s, v = ((i & 2) ? 0.5 : -0.5) * s;
-    const cv::Point3d p(c.x + cy * u - sy * v, c.y + sy * u + cy * v,
-                        c.z + ((i & 4) ? 0.5 : -0.5) * s);
-    corners.push_back(cv::Point2f(mapper.floor_to_pixel(p)));
+constexpr int kYaws = 6;  // a quarter turn in 15° steps: the silhouette repeats after that
+
+/// The corners of a cube of side s centred at c, at each of kYaws headings (8 per heading).
+std::vector<cv::Point3d> turned_cube_corners(cv::Point3d c, double s) {
+  std::vector<cv::Point3d> out;
+  for (int k = 0; k < kYaws; ++k) {
+    const double yaw = k * (0.5 * CV_PI / kYaws), cy = std::cos(yaw), sy = std::sin(yaw);
+    for (int i = 0; i < 8; ++i) {
+      const double u = ((i & 1) ? 0.5 : -0.5) * s, v = ((i & 2) ? 0.5 : -0.5) * s;
+      out.emplace_back(c.x + cy * u - sy * v, c.y + sy * u + cy * v,
+                       c.z + ((i & 4) ? 0.5 : -0.5) * s);
+    }
   }
-  std::vector<cv::Point2f> hull;
-  cv::convexHull(corners, hull);
-  return cv::contourArea(hull);
+  return out;
+}
+
+/// The largest projected convex-hull area over the headings, pixels².
+double largest_silhouette_px2(const std::vector<cv::Point2d>& px) {
+  double largest = 0.0;
+  std::vector<cv::Point2f> corners(8), hull;
+  for (int k = 0; k < kYaws; ++k) {
+    for (int i = 0; i < 8; ++i) corners[i] = cv::Point2f(px[static_cast<std::size_t>(8 * k + i)]);
+    cv::convexHull(corners, hull);
+    largest = std::max(largest, cv::contourArea(hull));
+  }
+  return largest;
 }
 
 }  // namespace
@@ -53,12 +66,10 @@ MarkerSizeMap build_marker_size_map(const FloorMapper& mapper, cv::Size image, d
       const cv::Point2d px((c + 0.5) * cell_px, (r + 0.5) * cell_px);
       const auto at = mapper.pixel_to_floor(px, centre_height_m);
       if (!at) continue;
-      const cv::Point3d centre(at->x, at->y, centre_height_m);
       // The silhouette changes as the box turns: keep the largest over a quarter turn.
-      double largest = 0.0;
-      for (double yaw = 0.0; yaw < 1.57; yaw += 0.2617994)
-        largest = std::max(largest, cube_silhouette_px2(mapper, centre, marker_size_m, yaw));
-      areas.at<float>(r, c) = static_cast<float>(largest);
+      const cv::Point3d centre(at->x, at->y, centre_height_m);
+      areas.at<float>(r, c) = static_cast<float>(largest_silhouette_px2(
+          mapper.floor_to_pixels(turned_cube_corners(centre, marker_size_m))));
     }
   }
   return MarkerSizeMap(areas, cell_px);

@@ -3,6 +3,7 @@
 #pragma once
 
 #include <optional>
+#include <vector>
 
 #include <opencv2/core.hpp>
 
@@ -25,6 +26,8 @@ class FloorMapper {
   cv::Point2d floor_to_pixel(cv::Point2d floor_m) const {
     return floor_to_pixel({floor_m.x, floor_m.y, 0.0});
   }
+  /// The same for many points in one projection.
+  std::vector<cv::Point2d> floor_to_pixels(const std::vector<cv::Point3d>& points_m) const;
 
   /// The camera's optical centre in the floor frame, metres.
   cv::Point3d camera_position() const { return centre_; }
