@@ -36,6 +36,10 @@ TrialRecord synthetic(const std::string& scenario, int trial, double time_s, Out
   r.transitions_total = 12 + trial;
   r.observer_frames = 300;
   r.observer_valid_fraction = 0.99;
+  r.markers_valid_fraction = 0.97;
+  r.longest_markers_invalid_s = 12.5;
+  r.box_moved_m = 2.75;
+  r.box_turned_deg = 33.25;
   r.placement_attempts = 1;
   r.start_box = sim::Pose2{1.8, 0.4, 0.0};
   r.start_goal = sim::Pose2{1.8, 3.0, 0.0};
@@ -86,6 +90,10 @@ TEST(Records, JsonRoundTripKeepsEveryField) {
   EXPECT_EQ(back.transitions_total, r.transitions_total);
   EXPECT_EQ(back.start_goal.y, 3.0);
   EXPECT_EQ(back.box_size.x, 0.838);
+  EXPECT_EQ(back.markers_valid_fraction, r.markers_valid_fraction);
+  EXPECT_EQ(back.longest_markers_invalid_s, r.longest_markers_invalid_s);
+  EXPECT_EQ(back.box_moved_m, r.box_moved_m);
+  EXPECT_EQ(back.box_turned_deg, r.box_turned_deg);
 }
 
 TEST(Records, BadJsonNamesWhere) {
@@ -155,6 +163,31 @@ TEST(Summary, OnlySuccessfulTrialsEnterTheMetrics) {
   EXPECT_NE(csv.find("Exp A,3,2,0.6666666667,observer,completion_time_s,2,150,70.71067812"),
             std::string::npos)
       << csv;
+}
+
+TEST(Summary, ObserverValidityAndBoxMotionOverEveryTrialThatRan) {
+  // Two trials that ran (one timed out) and one error: the error does not count; the worst trial
+  // is the lowest validity and the longest gap; a record from before the fields (NaN) is skipped.
+  std::vector<TrialRecord> recs = {
+      synthetic("C", 0, 100, Outcome::kSuccess), synthetic("C", 1, 900, Outcome::kTimeout),
+      synthetic("C", 2, 0, Outcome::kError), synthetic("C", 3, 300, Outcome::kSuccess)};
+  recs[0].markers_valid_fraction = 1.0, recs[0].longest_markers_invalid_s = 0.0;
+  recs[1].markers_valid_fraction = 0.5, recs[1].longest_markers_invalid_s = 400.0;
+  recs[2].markers_valid_fraction = 0.0, recs[2].longest_markers_invalid_s = 900.0;
+  recs[3].markers_valid_fraction = kNaN, recs[3].longest_markers_invalid_s = kNaN;
+  recs[0].box_moved_m = 4.0, recs[1].box_moved_m = 2.0, recs[3].box_moved_m = 3.0;
+  const auto sums = summarise(recs);
+  ASSERT_EQ(sums.size(), 1u);
+  EXPECT_DOUBLE_EQ(sums[0].markers_valid.mean, 0.75);
+  EXPECT_DOUBLE_EQ(sums[0].worst_markers_valid, 0.5);
+  EXPECT_DOUBLE_EQ(sums[0].worst_longest_invalid_s, 400.0);
+  EXPECT_DOUBLE_EQ(sums[0].box_moved_m.mean, 3.0);
+  const std::string md = summary_markdown(sums, "Results");
+  EXPECT_NE(md.find("| C | 75.0 ± 35.4 | 50.0 | 200.0 ± 282.8 | 400.0 | 3.00 ± 1.00 |"),
+            std::string::npos)
+      << md;
+  EXPECT_NE(summary_csv(sums).find("C,4,2,0.5,trial,markers_valid_fraction,2,0.75,"),
+            std::string::npos);
 }
 
 TEST(Summary, RecordsFileRoundTripGivesTheSameSummary) {

@@ -67,6 +67,14 @@ void metric_table(std::ostringstream& o, const std::vector<ScenarioSummary>& sum
   }
 }
 
+/// The highest (or lowest) finite value; NaN if there is none (records from before the field).
+double finite_extreme(const std::vector<double>& values, bool highest) {
+  double out = kNaN;
+  for (double v : values)
+    if (std::isfinite(v) && (std::isnan(out) || (highest ? v > out : v < out))) out = v;
+  return out;
+}
+
 void observer_and_box(const std::vector<const TrialRecord*>& ran, ScenarioSummary& s) {
   std::vector<double> valid, longest, moved, turned;
   for (const TrialRecord* r : ran) {
@@ -74,13 +82,9 @@ void observer_and_box(const std::vector<const TrialRecord*>& ran, ScenarioSummar
     longest.push_back(r->longest_markers_invalid_s);
     moved.push_back(r->box_moved_m);
     turned.push_back(r->box_turned_deg);
-    if (std::isfinite(r->markers_valid_fraction) &&
-        !(r->markers_valid_fraction >= s.worst_markers_valid))
-      s.worst_markers_valid = r->markers_valid_fraction;
-    if (std::isfinite(r->longest_markers_invalid_s) &&
-        !(r->longest_markers_invalid_s <= s.worst_longest_invalid_s))
-      s.worst_longest_invalid_s = r->longest_markers_invalid_s;
   }
+  s.worst_markers_valid = finite_extreme(valid, false);
+  s.worst_longest_invalid_s = finite_extreme(longest, true);
   s.markers_valid = stat_of(valid);
   s.longest_invalid_s = stat_of(longest);
   s.box_moved_m = stat_of(moved);
