@@ -155,9 +155,9 @@ TEST_F(SimLibrary, CameraAdjustsTheSizeAndReadsThreeFramesOnTheWorldsClock) {
     std::this_thread::sleep_for(std::chrono::milliseconds(5));
   ASSERT_EQ(server_->counters(1).requests, 4u);
   EXPECT_FALSE(done.load());
-  // Three frames at 10 Hz from t = 0: the read returns when the world reaches 0.3 s.
+  // Three sensor frames at 3 × eye.rate_hz from t = 0: the read returns one eye period in.
   const double due = coop::robot_link::frame_read_due_s(world_->time_s(), scenario_.eye.rate_hz);
-  EXPECT_NEAR(due, 3.0 / scenario_.eye.rate_hz, 1e-9);
+  EXPECT_NEAR(due, 1.0 / scenario_.eye.rate_hz, 1e-9);
   double answered_at = -1.0;
   for (int i = 0; i < 60 && answered_at < 0; ++i) {
     step_world(1);
@@ -165,17 +165,22 @@ TEST_F(SimLibrary, CameraAdjustsTheSizeAndReadsThreeFramesOnTheWorldsClock) {
   }
   reader.join();
   EXPECT_TRUE(done.load());
-  EXPECT_NEAR(answered_at, due, 1e-6);
+  // On the first physics step at or after the third frame.
+  const double step_s = 1.0 / scenario_.timing.physics_hz;
+  EXPECT_GE(answered_at, due - 1e-9);
+  EXPECT_LT(answered_at, due + step_s + 1e-9);
   EXPECT_EQ(buf[0], 77);  // the frame the eye renderer made
   EXPECT_EQ(kb_captureStop(), 0);
   kb_camera_release();
 }
 
 TEST(FrameReadDue, ThirdFrameBoundaryAfterTheRequest) {
-  EXPECT_NEAR(coop::robot_link::frame_read_due_s(0.0, 10.0), 0.3, 1e-12);
-  EXPECT_NEAR(coop::robot_link::frame_read_due_s(0.05, 10.0), 0.3, 1e-12);
-  EXPECT_NEAR(coop::robot_link::frame_read_due_s(0.1, 10.0), 0.4, 1e-12);
-  EXPECT_NEAR(coop::robot_link::frame_read_due_s(1.0, 16.0), 19.0 / 16.0, 1e-12);
+  // eye.rate_hz 10: a 30 fps sensor, three frames a read.
+  EXPECT_NEAR(coop::robot_link::frame_read_due_s(0.0, 10.0), 0.1, 1e-12);
+  EXPECT_NEAR(coop::robot_link::frame_read_due_s(0.05, 10.0), 4.0 / 30.0, 1e-12);
+  EXPECT_NEAR(coop::robot_link::frame_read_due_s(0.1, 10.0), 0.2, 1e-12);
+  // The real camera: 16 fps, so a new image at 16/3 Hz.
+  EXPECT_NEAR(coop::robot_link::frame_read_due_s(1.0, 16.0 / 3.0), 19.0 / 16.0, 1e-12);
 }
 
 TEST(IrBuffer, LittleEndianThroughUnsignedBytes) {

@@ -25,6 +25,8 @@ namespace {
 
 // Ground IR sensors over the lab floor (not used by the behaviours; a steady plausible value).
 constexpr std::uint16_t kGroundIr = 700;
+// libkhepera's kb_frameRead reads three frames and keeps the last.
+constexpr double kFramesPerRead = 3.0;
 
 void put_le16(std::vector<std::uint8_t>& b, std::size_t at, int v) {
   b[at] = static_cast<std::uint8_t>(v & 0xFF);
@@ -70,9 +72,10 @@ std::vector<std::uint8_t> simulated_battery_buffer() {
   return b;
 }
 
-double frame_read_due_s(double now_s, double rate_hz) {
-  const double k = std::floor(now_s * rate_hz + 1e-9);
-  return (k + 3.0) / rate_hz;
+double frame_read_due_s(double now_s, double eye_rate_hz) {
+  const double sensor_hz = kFramesPerRead * eye_rate_hz;
+  const double k = std::floor(now_s * sensor_hz + 1e-9);
+  return (k + kFramesPerRead) / sensor_hz;
 }
 
 struct RobotLinkServer::Impl {

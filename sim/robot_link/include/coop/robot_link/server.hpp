@@ -74,8 +74,9 @@ class RobotLinkServer {
 std::vector<std::uint8_t> encode_ir_buffer(const IrReadings& ring, std::uint16_t ground);
 /// kh4_battery_status's first 12 bytes for a plausible, steady battery (7.4 V, 80 %).
 std::vector<std::uint8_t> simulated_battery_buffer();
-/// When a frame read at `now_s` returns, on a sensor delivering frames at `rate_hz` from t = 0:
-/// at the third frame boundary after `now_s`.
-double frame_read_due_s(double now_s, double rate_hz);
+/// When a frame read at `now_s` returns: kb_frameRead takes three sensor frames, so a loop that
+/// reads back to back gets a new image at `eye_rate_hz` (eye.rate_hz, as in process); the sensor
+/// runs at 3 × eye_rate_hz from t = 0, and the read returns at its third frame boundary.
+double frame_read_due_s(double now_s, double eye_rate_hz);
 
 }  // namespace coop::robot_link
