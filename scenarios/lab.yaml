@@ -42,10 +42,11 @@ overhead:
 eye:
   width_px: 192
   height_px: 144
-  hfov_deg: 94        # pinhole figure of the MT9V034 with f = 2.1 mm (K-Team quotes 131°)
+  lens: equisolid     # the Khepera IV's wide-angle lens: K-Team quotes 131° across
+  hfov_deg: 131
   height_m: 0.025
   near_m: 0.012
-  rate_hz: 10
+  rate_hz: 5.333      # libkhepera's kb_frameRead takes three frames at 16 fps (docs/calibration.md)
 
 observer:
   red: {h_min: 170, h_max: 10, s_min: 120, s_max: 255, v_min: 70, v_max: 255}
