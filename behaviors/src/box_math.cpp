@@ -85,6 +85,13 @@ bool docked_on_goal_side(const ObserverPoints& points, const PixelPoint& robot, 
          goal_off * robot_off > 0.0;
 }
 
+double along_box_fraction(const ObserverPoints& points, const PixelPoint& robot) {
+  const double ax = points.marker_b.x_px - points.marker_a.x_px;
+  const double ay = points.marker_b.y_px - points.marker_a.y_px;
+  const double rx = robot.x_px - points.marker_a.x_px, ry = robot.y_px - points.marker_a.y_px;
+  return (rx * ax + ry * ay) / (ax * ax + ay * ay);
+}
+
 double image_angle_rad(const PixelPoint& from, const PixelPoint& to) {
   return std::atan2(to.y_px - from.y_px, to.x_px - from.x_px);
 }

@@ -274,7 +274,7 @@ void Controller::cooperative_push_done(double now_s) {
     stalled_pushes_ = 0;
     enter(BehaviorState::kBackoff, "pushes made no progress", now_s);
   } else if (box_.delta_px <= params_.d1d2_threshold_px && progress) {
-    if (params_.backoff_after_push != 0) {
+    if (backoff_after_this_push()) {
       enter(BehaviorState::kBackoff, "push done: back off to see the box", now_s);
       return;
     }
@@ -289,6 +289,17 @@ void Controller::cooperative_push_done(double now_s) {
                                                     : "no progress after push",
           now_s);
   }
+}
+
+bool Controller::backoff_after_this_push() const {
+  if (params_.backoff_after_push != 2) return params_.backoff_after_push != 0;
+  // Needed when the IR no longer shows the face square ahead, or the robot has slid from its end
+  // of the box towards the middle (its next push would turn the box): re-dock from a distance.
+  if (!docked(params_.ir_hysteresis) || !self_.valid || !points_.marker_a.valid ||
+      !points_.marker_b.valid || distance_px(points_.marker_a, points_.marker_b) <= 0.0)
+    return true;
+  const double f = along_box_fraction(points_, self_);
+  return std::min(f, 1.0 - f) > params_.backoff_end_fraction;
 }
 
 void Controller::tick_backoff(double now_s) {

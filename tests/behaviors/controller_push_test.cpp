@@ -279,6 +279,40 @@ TEST(CooperativePush, BackoffAfterPushRedocksAfterProgress) {
   EXPECT_EQ(rig.last_transition().stimulus, "push done: back off to see the box");
 }
 
+// Our robot's top marker in the Observer's points, below the box (the side away from the goal).
+void place_self(Rig& rig, double x_px) {
+  ObserverPoints p = rig.robot.observer();
+  p.robots = {RobotPoint{rig.robot.id(), PixelPoint{x_px, 330.0, true}}};
+  rig.robot.set_observer(p);
+}
+
+TEST(CooperativePush, BackoffWhenNeededStaysDockedAtItsEnd) {
+  Rig rig;
+  rig.params.backoff_after_push = 2;
+  rig.robot.set_peer(2, Status::kWaiting, 0.0);
+  place_self(rig, 420.0);  // a tenth of the way from marker A: at its end
+  start_cooperating(rig);
+  measure_push_s(rig);
+  box_came_nearer(rig, 50);
+  ASSERT_TRUE(rig.run_until([&] { return pushing(rig); }, 2.0));
+  EXPECT_EQ(rig.state(), BehaviorState::kCooperativePush);
+}
+
+TEST(CooperativePush, BackoffWhenNeededBacksOffFromTheMiddleOrWhenNotDocked) {
+  for (const bool middle : {true, false}) {
+    Rig rig;
+    rig.params.backoff_after_push = 2;
+    rig.robot.set_peer(2, Status::kWaiting, 0.0);
+    place_self(rig, middle ? 500.0 : 420.0);
+    start_cooperating(rig);
+    measure_push_s(rig);
+    box_came_nearer(rig, 50);
+    if (!middle) rig.robot.set_front_ir(300, 400, 300);  // the face slid away from the sensors
+    ASSERT_TRUE(rig.run_until_state(BehaviorState::kBackoff, 2.0)) << (middle ? "middle" : "IR");
+    EXPECT_EQ(rig.last_transition().stimulus, "push done: back off to see the box");
+  }
+}
+
 TEST(CooperativePush, PushesThatGetNowhereEndInBackoff) {
   Rig rig;
   rig.params.stalled_push_limit = 2;

@@ -45,6 +45,10 @@ bool robot_on_wrong_side(const ObserverPoints& points, const PixelPoint& robot, 
 /// the goal and `robot` valid.
 bool docked_on_goal_side(const ObserverPoints& points, const PixelPoint& robot, double margin_px);
 
+/// Where `robot` projects onto the marker line, as a fraction of the marker separation: 0 at
+/// marker A, 1 at marker B (outside [0, 1] beyond them). Needs both markers valid and apart.
+double along_box_fraction(const ObserverPoints& points, const PixelPoint& robot);
+
 /// Angle of a pixel displacement, radians, atan2(dy, dx) in image axes (x right, y down).
 double image_angle_rad(const PixelPoint& from, const PixelPoint& to);
 

@@ -105,6 +105,7 @@ class Controller {
   void cooperative_push_done(double now_s);  ///< after a push: again, READY, or BACKOFF
   bool memory_says_wrong_end();  ///< remember_wrong_end: leave this ALIGN turn to the peer?
   void forget_wrong_end();
+  bool backoff_after_this_push() const;
   void tick_backoff(double now_s);
   void tick_go_around(double now_s);
   void tick_jerk(double now_s);

@@ -64,8 +64,12 @@ struct BehaviorParams {
   int stalled_push_limit = 2;
   /// 1: after every COOPERATIVE PUSH that made progress, BACKOFF and dock again before the next
   /// (the thesis's loop: in contact the eye is blind, so the robot backs off to see the box
-  /// again); 0: stay docked and push again at once.
+  /// again); 0: stay docked and push again at once; 2: back off only when needed: not docked
+  /// square by the IR, or not at an end of the box by the Observer (`backoff_end_fraction`).
   int backoff_after_push = 0;
+  /// With backoff_after_push 2: a robot whose Observer point projects onto the marker line
+  /// within this fraction of the marker separation from either marker is at an end.
+  double backoff_end_fraction = 0.3;
   /// 1: remember a wrong-end ALIGN push (the thesis's future work): while the box is tilted
   /// the same way (sign of D1 − D2) the robot leaves the next ALIGN turn to its peer once,
   /// then tries again; forgotten after GO AROUND BOX and a COOPERATIVE PUSH. 0: the thesis.
