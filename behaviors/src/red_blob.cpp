@@ -84,8 +84,39 @@ Component largest_component(std::vector<std::uint8_t>& mask, int w, int h) {
 
 }  // namespace
 
+namespace {
+
+// What the scan's counts mean: the same thresholds for a scanned frame and a projected one.
+void finish(RedBlob& blob, int w, int h, double largest_pixels, double largest_x, double largest_y,
+            const RedBlobConfig& config) {
+  const double pixels = static_cast<double>(w) * static_cast<double>(h);
+  blob.dark = blob.mean_value < config.dark_max_value;
+  blob.fraction = static_cast<double>(blob.red_pixels) / pixels;
+  blob.seen = blob.red_pixels > 0 && blob.fraction >= config.min_fraction;
+  if (largest_pixels > 0) {
+    // Pixel centres mapped onto −1 … +1.
+    blob.column = 2.0 * ((largest_x + 0.5) / w) - 1.0;
+    blob.row = 2.0 * ((largest_y + 0.5) / h) - 1.0;
+  }
+  if (blob.seen) {
+    blob.side = blob.column < -config.centre_band
+                    ? BlobSide::kLeft
+                    : (blob.column > config.centre_band ? BlobSide::kRight : BlobSide::kCentre);
+  }
+}
+
+}  // namespace
+
 RedBlob detect_red_blob(const ImageRgb& frame, const RedBlobConfig& config) {
   RedBlob blob;
+  if (frame.red_scan.valid && frame.width_px > 0 && frame.height_px > 0) {
+    const RedScan& s = frame.red_scan;
+    blob.red_pixels = static_cast<int>(std::lround(s.red_pixels));
+    blob.mean_value = s.mean_value;
+    finish(blob, frame.width_px, frame.height_px, s.largest_pixels, s.largest_x_px, s.largest_y_px,
+           config);
+    return blob;
+  }
   const std::size_t pixels =
       frame.width_px > 0 && frame.height_px > 0
           ? static_cast<std::size_t>(frame.width_px) * static_cast<std::size_t>(frame.height_px)
@@ -108,22 +139,9 @@ RedBlob detect_red_blob(const ImageRgb& frame, const RedBlobConfig& config) {
     }
   }
   blob.mean_value = sum_value / (255.0 * static_cast<double>(pixels));
-  blob.dark = blob.mean_value < config.dark_max_value;
-  blob.fraction = static_cast<double>(blob.red_pixels) / static_cast<double>(pixels);
-  blob.seen = blob.red_pixels > 0 && blob.fraction >= config.min_fraction;
   const Component largest = blob.red_pixels > 0 ? largest_component(red, w, h) : Component{};
-  if (largest.pixels > 0) {
-    // Pixel centres mapped onto −1 … +1.
-    const double cx = (largest.sum_x / largest.pixels + 0.5) / w;
-    const double cy = (largest.sum_y / largest.pixels + 0.5) / h;
-    blob.column = 2.0 * cx - 1.0;
-    blob.row = 2.0 * cy - 1.0;
-  }
-  if (blob.seen) {
-    blob.side = blob.column < -config.centre_band
-                    ? BlobSide::kLeft
-                    : (blob.column > config.centre_band ? BlobSide::kRight : BlobSide::kCentre);
-  }
+  finish(blob, w, h, largest.pixels, largest.pixels > 0 ? largest.sum_x / largest.pixels : 0.0,
+         largest.pixels > 0 ? largest.sum_y / largest.pixels : 0.0, config);
   return blob;
 }
 

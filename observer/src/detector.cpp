@@ -30,13 +30,6 @@ void check_range(const sim::HsvRange& r, const std::string& name) {
   if (r.v_min < 0 || r.v_max > 255 || r.v_min > r.v_max) bad("value not 0 <= min <= max <= 255");
 }
 
-/// Distance between two boxes' nearest edges (0 if they overlap), pixels.
-double box_gap(const cv::Rect& a, const cv::Rect& b) {
-  const double gx = std::max({0, a.x - (b.x + b.width), b.x - (a.x + a.width)});
-  const double gy = std::max({0, a.y - (b.y + b.height), b.y - (a.y + a.height)});
-  return std::hypot(gx, gy);
-}
-
 bool in_hue(const sim::HsvRange& r, int h) {
   return r.h_min <= r.h_max ? (h >= r.h_min && h <= r.h_max) : (h >= r.h_min || h <= r.h_max);
 }
@@ -88,6 +81,12 @@ void half_means(const cv::Mat& mask, cv::Point2d centroid, cv::Point2d axis,
 }
 
 }  // namespace
+
+double box_gap(const cv::Rect& a, const cv::Rect& b) {
+  const double gx = std::max({0, a.x - (b.x + b.width), b.x - (a.x + a.width)});
+  const double gy = std::max({0, a.y - (b.y + b.height), b.y - (a.y + a.height)});
+  return std::hypot(gx, gy);
+}
 
 std::array<Blob, 2> split_blob(const cv::Mat& mask, const Blob& blob, double expected_area_px2) {
   const cv::Moments m = cv::moments(mask, true);
@@ -190,7 +189,7 @@ void Detector::add_fragments(const cv::Mat& mask, cv::Point offset, std::vector<
   }
 }
 
-std::vector<Detector::Fragment> Detector::fragments_of(const cv::Mat& bgr, int cls) {
+std::vector<Detector::Fragment> Detector::fragments_of(FrameSource& source, int cls) {
   const int group = cls / 8;
   const cv::Scalar bit(1 << (cls % 8));
   std::vector<Fragment> frags;
@@ -205,11 +204,12 @@ std::vector<Detector::Fragment> Detector::fragments_of(const cv::Mat& bgr, int c
   for (const auto& c : contours_) {
     const cv::Rect r = cv::boundingRect(c);
     if (r.area() < 2) continue;  // one sample: under ~4 px², far below any fragment kept
-    windows.push_back(fine_window(r, bgr.size()));
+    windows.push_back(fine_window(r, source.size()));
   }
   unite_overlapping(windows);
   for (const cv::Rect& w : windows) {
-    cv::cvtColor(bgr(w), roi_hsv_, cv::COLOR_BGR2HSV);
+    source.region(w, roi_bgr_);
+    cv::cvtColor(roi_bgr_, roi_hsv_, cv::COLOR_BGR2HSV);
     classify(roi_hsv_, group, roi_bits_);
     cv::bitwise_and(roi_bits_, bit, roi_bits_);
     add_fragments(roi_bits_, w.tl(), frags);
@@ -255,13 +255,14 @@ std::vector<Blob> Detector::merge(std::vector<Fragment> frags) const {
   return out;
 }
 
-void Detector::split_merged(const cv::Mat& bgr, std::vector<Blob>& red, bool& split) {
+void Detector::split_merged(FrameSource& source, std::vector<Blob>& red, bool& split) {
   split = false;
   if (red.empty() || sizes_.empty()) return;
   const Blob& big = red.front();  // sorted by area: only the largest can hold two markers
   const double expected = sizes_.area_at(big.centroid_px);
   if (!(expected > 0.0) || big.area_px < options_.split_area_factor * expected) return;
-  cv::cvtColor(bgr(big.bbox), roi_hsv_, cv::COLOR_BGR2HSV);
+  source.region(big.bbox, roi_bgr_);
+  cv::cvtColor(roi_bgr_, roi_hsv_, cv::COLOR_BGR2HSV);
   classify(roi_hsv_, 0, roi_bits_);
   cv::bitwise_and(roi_bits_, cv::Scalar(1), roi_bits_);
   const std::array<Blob, 2> halves = split_blob(roi_bits_, big, expected);
@@ -271,7 +272,7 @@ void Detector::split_merged(const cv::Mat& bgr, std::vector<Blob>& red, bool& sp
   split = true;
 }
 
-void Detector::label_markers(const std::vector<Blob>& red, Detections& d) {
+void MarkerLabels::label(const std::vector<Blob>& red, Blob& marker_a, Blob& marker_b) {
   const std::size_t n = std::min<std::size_t>(red.size(), 2);
   std::array<Blob, 2> m{};
   for (std::size_t i = 0; i < n; ++i) m[i] = red[i];
@@ -288,8 +289,8 @@ void Detector::label_markers(const std::vector<Blob>& red, Detections& d) {
     swap = cost(m[0], 1) < cost(m[0], 0);  // the one marker seen is the nearer of the two
   }
   if (swap) std::swap(m[0], m[1]);
-  d.marker_a = m[0];
-  d.marker_b = m[1];
+  marker_a = m[0];
+  marker_b = m[1];
   for (std::size_t k = 0; k < 2; ++k) {
     if (!m[k].valid) continue;
     seen_[k] = true;
@@ -297,15 +298,26 @@ void Detector::label_markers(const std::vector<Blob>& red, Detections& d) {
   }
 }
 
+void MatFrameSource::half(cv::Mat& out) {
+  cv::resize(bgr_, out, cv::Size(), 0.5, 0.5, cv::INTER_NEAREST);  // every 2nd pixel
+}
+
 Detections Detector::detect(const cv::Mat& bgr, std::uint32_t seq, double stamp_s) {
   if (bgr.empty() || bgr.type() != CV_8UC3)
     throw std::invalid_argument("observer: detect() needs a non-empty 8-bit BGR image");
-  coarse_ = options_.coarse_to_fine && bgr.cols >= 32 && bgr.rows >= 32;
+  MatFrameSource source(bgr);
+  return detect(source, seq, stamp_s);
+}
+
+Detections Detector::detect(FrameSource& source, std::uint32_t seq, double stamp_s) {
+  const cv::Size size = source.size();
+  coarse_ = options_.coarse_to_fine && size.width >= 32 && size.height >= 32;
   if (coarse_) {
-    cv::resize(bgr, small_, cv::Size(), 0.5, 0.5, cv::INTER_NEAREST);  // every 2nd pixel
+    source.half(small_);
     cv::cvtColor(small_, hsv_, cv::COLOR_BGR2HSV);
   } else {
-    cv::cvtColor(bgr, hsv_, cv::COLOR_BGR2HSV);
+    source.region(cv::Rect(cv::Point(0, 0), size), small_);
+    cv::cvtColor(small_, hsv_, cv::COLOR_BGR2HSV);
   }
   for (std::size_t g = 0; g < groups_.size(); ++g) classify(hsv_, static_cast<int>(g), bits_[g]);
 
@@ -313,17 +325,17 @@ Detections Detector::detect(const cv::Mat& bgr, std::uint32_t seq, double stamp_
   d.seq = seq;
   d.stamp_s = stamp_s;
 
-  std::vector<Blob> red = merge(fragments_of(bgr, 0));
+  std::vector<Blob> red = merge(fragments_of(source, 0));
   d.red_candidates = static_cast<int>(red.size());
-  split_merged(bgr, red, d.split);
-  label_markers(red, d);
+  split_merged(source, red, d.split);
+  labels_.label(red, d.marker_a, d.marker_b);
 
-  std::vector<Blob> green = merge(fragments_of(bgr, 1));
+  std::vector<Blob> green = merge(fragments_of(source, 1));
   if (!green.empty()) d.goal = green[0];
 
   d.robots.reserve(config_.robot_colours.size());
   for (std::size_t i = 0; i < config_.robot_colours.size(); ++i) {
-    std::vector<Blob> blobs = merge(fragments_of(bgr, static_cast<int>(i) + 2));
+    std::vector<Blob> blobs = merge(fragments_of(source, static_cast<int>(i) + 2));
     d.robots.emplace_back(config_.robot_colours[i].first, blobs.empty() ? Blob{} : blobs[0]);
   }
   return d;

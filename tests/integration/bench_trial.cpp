@@ -1,10 +1,18 @@
-// An Exp A trial with everything in the loop (1920×1080 Observer through the real pipeline, both
-// robot eyes, physics, behaviours): real-time factor on one core and peak memory.
+// An Exp A trial with everything in the loop: real-time factor on one core and peak memory, in
+// pixel mode (1920×1080 Observer frames through the real pipeline, both robot eyes rendered) and
+// in projected mode (no frame drawn). Each configuration runs in its own child process, so its
+// peak memory is its own; OpenCV runs on one thread (the one-core claim).
 #include <benchmark/benchmark.h>
+#include <sys/wait.h>
+#include <unistd.h>
 
+#include <chrono>
+#include <cstdlib>
 #include <fstream>
 #include <string>
 #include <vector>
+
+#include <opencv2/core.hpp>
 
 #include "coop/sim/scenario_loader.hpp"
 #include "coop/trial/trial.hpp"
@@ -26,46 +34,102 @@ double peak_rss_mib() {
   return 0.0;
 }
 
-// Argument: the Observer's frame rate in Hz (0 = the scenario's own); everything else as shipped.
+// What the child reports back through a pipe.
+struct ChildResult {
+  double wall_s = 0, sim_s = 0, peak_mib = 0;
+  double render_s = 0, detect_s = 0, eye_s = 0, control_s = 0, physics_s = 0;
+  double obs_frames = 0, eye_frames = 0, steps = 0, success = 0, obs_hz = 0;
+  int ok = 0;
+};
+
+ChildResult run_in_child(const std::vector<coop::sim::Override>& overrides, int trial) {
+  int fds[2];
+  if (pipe(fds) != 0) return {};
+  const pid_t pid = fork();
+  if (pid == 0) {
+    close(fds[0]);
+    cv::setNumThreads(1);
+    ChildResult r;
+    try {
+      const coop::sim::Scenario sc = coop::sim::load_scenario("scenarios/exp_a.yaml", overrides);
+      coop::trial::TrialOptions opt;
+      opt.trial = trial;
+      const auto t0 = std::chrono::steady_clock::now();
+      const coop::trial::TrialOutput out = coop::trial::run_trial(sc, opt);
+      r.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      r.sim_s = out.record.sim_time_s;
+      r.peak_mib = peak_rss_mib();
+      r.render_s = out.times.overhead_render_s;
+      r.detect_s = out.times.detect_s;
+      r.eye_s = out.times.eye_render_s;
+      r.control_s = out.times.control_s;
+      r.physics_s = out.times.physics_s;
+      r.obs_frames = out.record.observer_frames;
+      r.eye_frames = out.eye_frames;
+      r.steps = static_cast<double>(out.physics_steps);
+      r.success = out.record.outcome == coop::trial::Outcome::kSuccess ? 1 : 0;
+      r.obs_hz = sc.observer.rate_hz;
+      r.ok = 1;
+    } catch (...) {
+      r.ok = 0;
+    }
+    const ssize_t n = write(fds[1], &r, sizeof r);
+    _exit(n == static_cast<ssize_t>(sizeof r) ? 0 : 1);
+  }
+  close(fds[1]);
+  ChildResult r;
+  const ssize_t n = read(fds[0], &r, sizeof r);
+  close(fds[0]);
+  int status = 0;
+  waitpid(pid, &status, 0);
+  if (n != static_cast<ssize_t>(sizeof r)) r.ok = 0;
+  return r;
+}
+
+// Arguments: the Observer's frame rate in Hz (0 = the scenario's own, 2 Hz) and the mode
+// (0 = pixels, 1 = projected Observer and eyes).
 void BM_ExpATrial(benchmark::State& state) {
   std::vector<coop::sim::Override> overrides;
   if (state.range(0) > 0) overrides.push_back({"observer.rate_hz", std::to_string(state.range(0))});
-  const coop::sim::Scenario sc = coop::sim::load_scenario("scenarios/exp_a.yaml", overrides);
-  double sim_s = 0, cpu_parts = 0;
-  coop::trial::TrialOutput out;
-  for (auto _ : state) {
-    coop::trial::TrialOptions opt;
-    opt.trial = 3;  // a typical trial (about 2 simulated minutes)
-    out = coop::trial::run_trial(sc, opt);
-    sim_s += out.record.sim_time_s;
-    const auto& t = out.times;
-    cpu_parts += t.overhead_render_s + t.detect_s + t.eye_render_s + t.control_s + t.physics_s;
+  if (state.range(1) == 1) {
+    overrides.push_back({"observer.mode", "projected"});
+    overrides.push_back({"eye.mode", "projected"});
   }
-  const auto& t = out.times;
-  state.counters["sim_s"] = benchmark::Counter(sim_s / static_cast<double>(state.iterations()));
-  // Simulated seconds per wall second of the loop (the benchmark's real time is the same).
-  state.counters["rtf"] = benchmark::Counter(sim_s, benchmark::Counter::kIsRate);
-  state.counters["peak_MiB"] = peak_rss_mib();
-  state.counters["obs_frames"] = out.record.observer_frames;
-  state.counters["eye_frames"] = out.eye_frames;
-  state.counters["ms_render_per_frame"] =
-      1000.0 * t.overhead_render_s / std::max(1, out.record.observer_frames);
-  state.counters["ms_detect_per_frame"] =
-      1000.0 * t.detect_s / std::max(1, out.record.observer_frames);
-  state.counters["ms_eye_per_frame"] = 1000.0 * t.eye_render_s / std::max(1, out.eye_frames);
-  state.counters["share_observer"] = (t.overhead_render_s + t.detect_s) / std::max(1e-9, cpu_parts);
-  state.counters["success"] = out.record.outcome == coop::trial::Outcome::kSuccess ? 1 : 0;
-  state.counters["obs_hz"] = sc.observer.rate_hz;
-  state.counters["obs_width"] = sc.overhead.intrinsics.width_px;
+  ChildResult r;
+  for (auto _ : state) {
+    r = run_in_child(overrides, 3);  // a typical trial (about 2 simulated minutes)
+    if (!r.ok) {
+      state.SkipWithError("the trial's child process failed");
+      return;
+    }
+    state.SetIterationTime(r.wall_s);
+  }
+  state.counters["sim_s"] = r.sim_s;
+  state.counters["rtf"] = r.sim_s / r.wall_s;  // simulated seconds per wall second, one core
+  state.counters["peak_MiB"] = r.peak_mib;
+  state.counters["obs_hz"] = r.obs_hz;
+  state.counters["obs_frames"] = r.obs_frames;
+  state.counters["eye_frames"] = r.eye_frames;
+  state.counters["ms_render_per_frame"] = 1000.0 * r.render_s / std::max(1.0, r.obs_frames);
+  state.counters["ms_detect_per_frame"] = 1000.0 * r.detect_s / std::max(1.0, r.obs_frames);
+  state.counters["ms_eye_per_frame"] = 1000.0 * r.eye_s / std::max(1.0, r.eye_frames);
+  state.counters["us_per_step"] = 1e6 * r.wall_s / std::max(1.0, r.steps);
+  const double parts = r.render_s + r.detect_s + r.eye_s + r.control_s + r.physics_s;
+  state.counters["share_observer"] = (r.render_s + r.detect_s) / std::max(1e-9, parts);
+  state.counters["share_physics"] = r.physics_s / std::max(1e-9, parts);
+  state.counters["success"] = r.success;
 }
-// One trial is a few seconds to a minute: a fixed count, real time (the loop is single-threaded).
+// One trial is a fraction of a second to a minute: one iteration, the child's wall time.
 BENCHMARK(BM_ExpATrial)
-    ->Arg(0)
-    ->Arg(1)
-    ->Arg(2)
-    ->Arg(10)
+    ->ArgNames({"obs_hz", "projected"})
+    ->Args({0, 0})
+    ->Args({1, 0})
+    ->Args({10, 0})
+    ->Args({0, 1})
+    ->Args({1, 1})
+    ->Args({10, 1})
     ->Iterations(1)
     ->Unit(benchmark::kSecond)
-    ->UseRealTime();
+    ->UseManualTime();
 
 }  // namespace

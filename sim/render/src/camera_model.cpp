@@ -2,6 +2,7 @@
 
 #include "coop/sim/render/eye_lens.hpp"
 
+#include <algorithm>
 #include <array>
 
 #include <cmath>
@@ -10,6 +11,7 @@
 #include <opencv2/calib3d.hpp>
 
 #include "coop/scenario/camera_model.hpp"
+#include "coop/sim/geometry.hpp"
 
 namespace coop::sim::render {
 namespace {
@@ -23,6 +25,14 @@ void set_pose(CameraModel& cam, const cv::Matx33d& R, const Vec3& position) {
   cam.position = position;
   cam.tvec = -(R * vec(position));
   cv::Rodrigues(cv::Mat(R), cam.rvec);
+}
+
+// Distance from a floor point to an oriented rectangle (centre pose, half sizes); 0 inside.
+double rect_distance(Vec2 p, const Pose2& centre, double hx, double hy) {
+  const double c = std::cos(centre.theta), s = std::sin(centre.theta);
+  const double dx = p.x - centre.x, dy = p.y - centre.y;
+  const double lx = std::abs(c * dx + s * dy) - hx, ly = std::abs(-s * dx + c * dy) - hy;
+  return std::hypot(std::max(lx, 0.0), std::max(ly, 0.0));
 }
 
 }  // namespace
@@ -88,6 +98,36 @@ CameraModel eye_camera_model(const EyeCameraConfig& eye, const RobotModel& model
   cam.near_m = eye.near_m;
   cam.far_m = 40.0;
   return cam;
+}
+
+bool eye_blocked(const Scenario& sc, const WorldSnapshot& snap, int robot_index) {
+  const RobotSnapshot& me = snap.robots.at(static_cast<std::size_t>(robot_index));
+  const Vec3 e3 = eye_position(sc.eye, sc.robot_model, me.pose);
+  const Vec2 e{e3.x, e3.y};
+  const double near = sc.eye.near_m;
+  const BoxConfig& box = sc.box;
+  if (rect_distance(e, snap.box.pose, 0.5 * box.length_m, 0.5 * box.width_m) < near) return true;
+  if (box.markers.kind == MarkerKind::kCube) {
+    const double s = box.markers.size_m, along = 0.5 * box.length_m + 0.5 * s;
+    for (double sign : {1.0, -1.0}) {
+      const Vec2 c = to_world(snap.box.pose, sign * along, 0.0);
+      if (rect_distance(e, Pose2{c.x, c.y, snap.box.pose.theta}, 0.5 * s, 0.5 * s) < near)
+        return true;
+    }
+  }
+  if (rect_distance(e, snap.goal, 0.5 * sc.goal.size_x_m, 0.5 * sc.goal.size_y_m) < near)
+    return true;
+  for (std::size_t i = 0; i < snap.robots.size(); ++i) {
+    if (static_cast<int>(i) == robot_index) continue;
+    const Pose2& p = snap.robots[i].pose;
+    if (std::hypot(e.x - p.x, e.y - p.y) - sc.robot_model.body_radius_m < near) return true;
+  }
+  if (sc.arena.walls) {
+    const double wall =
+        std::min(std::min(e.x, sc.arena.width_m - e.x), std::min(e.y, sc.arena.length_m - e.y));
+    if (wall < near) return true;
+  }
+  return false;
 }
 
 }  // namespace coop::sim::render

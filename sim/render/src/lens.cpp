@@ -183,25 +183,51 @@ cv::Rect SensorNoise::next_window(cv::Size frame) {
   return cv::Rect(x, y, frame.width, frame.height);
 }
 
+// Noise-field bytes (row y, byte x of plus_ and minus_) added to n bytes of s, into d.
+void SensorNoise::add_row(const std::uint8_t* s, int y, int x, int n, std::uint8_t* d) const {
+  const std::uint8_t* p = plus_.ptr<std::uint8_t>(y) + x;
+  const std::uint8_t* m = minus_.ptr<std::uint8_t>(y) + x;
+  int i = 0;
+#if CV_SIMD
+  for (; i + cv::v_uint8::nlanes <= n; i += cv::v_uint8::nlanes)
+    cv::v_store(d + i, (cv::vx_load(s + i) + cv::vx_load(p + i)) - cv::vx_load(m + i));
+#endif
+  for (; i < n; ++i) {
+    const int v = std::min(255, s[i] + p[i]) - m[i];
+    d[i] = static_cast<std::uint8_t>(std::max(0, v));
+  }
+}
+
 void SensorNoise::apply(const cv::Mat& src, cv::Mat& dst) {
   const cv::Rect roi = next_window(src.size());
   dst.create(src.size(), src.type());
   // One pass of saturating add then saturating subtract (cv::add then cv::subtract would read
   // and write the frame twice). Each byte is read before it is written: in place is safe.
   const int n = src.cols * src.channels();
-  for (int y = 0; y < src.rows; ++y) {
-    const std::uint8_t* s = src.ptr<std::uint8_t>(y);
-    const std::uint8_t* p = plus_.ptr<std::uint8_t>(roi.y + y) + 3 * roi.x;
-    const std::uint8_t* m = minus_.ptr<std::uint8_t>(roi.y + y) + 3 * roi.x;
+  for (int y = 0; y < src.rows; ++y)
+    add_row(src.ptr<std::uint8_t>(y), roi.y + y, 3 * roi.x, n, dst.ptr<std::uint8_t>(y));
+}
+
+void SensorNoise::apply_region(const cv::Mat& src, const cv::Rect& window, const cv::Rect& r,
+                               cv::Mat& dst) const {
+  dst.create(r.size(), CV_8UC3);
+  for (int y = 0; y < r.height; ++y)
+    add_row(src.ptr<std::uint8_t>(r.y + y) + 3 * r.x, window.y + r.y + y, 3 * (window.x + r.x),
+            3 * r.width, dst.ptr<std::uint8_t>(y));
+}
+
+void SensorNoise::apply_half(const cv::Mat& src, const cv::Rect& window, cv::Mat& dst) const {
+  dst.create(cvRound(src.rows * 0.5), cvRound(src.cols * 0.5), CV_8UC3);
+  for (int y = 0; y < dst.rows; ++y) {
+    const std::uint8_t* s = src.ptr<std::uint8_t>(2 * y);
+    const std::uint8_t* p = plus_.ptr<std::uint8_t>(window.y + 2 * y) + 3 * window.x;
+    const std::uint8_t* m = minus_.ptr<std::uint8_t>(window.y + 2 * y) + 3 * window.x;
     std::uint8_t* d = dst.ptr<std::uint8_t>(y);
-    int i = 0;
-#if CV_SIMD
-    for (; i + cv::v_uint8::nlanes <= n; i += cv::v_uint8::nlanes)
-      cv::v_store(d + i, (cv::vx_load(s + i) + cv::vx_load(p + i)) - cv::vx_load(m + i));
-#endif
-    for (; i < n; ++i) {
-      const int v = std::min(255, s[i] + p[i]) - m[i];
-      d[i] = static_cast<std::uint8_t>(std::max(0, v));
+    for (int x = 0; x < dst.cols; ++x, d += 3) {
+      const int i = 6 * x;
+      for (int c = 0; c < 3; ++c)
+        d[c] =
+            static_cast<std::uint8_t>(std::max(0, std::min(255, s[i + c] + p[i + c]) - m[i + c]));
     }
   }
 }

@@ -61,9 +61,17 @@ class SensorNoise {
   /// src (BGR 8UC3, the size given at construction) plus noise into dst, saturating; dst may
   /// be src.
   void apply(const cv::Mat& src, cv::Mat& dst);
+  /// This frame's window into the noise field (advances the draw, as apply does).
+  cv::Rect next_window(cv::Size frame);
+  /// What apply with `window` gives at src's pixels in `r`, into dst (r's size).
+  void apply_region(const cv::Mat& src, const cv::Rect& window, const cv::Rect& r,
+                    cv::Mat& dst) const;
+  /// What apply with `window` gives at src's pixels (2x, 2y), into dst (half size, rounded as
+  /// cv::resize rounds).
+  void apply_half(const cv::Mat& src, const cv::Rect& window, cv::Mat& dst) const;
 
  private:
-  cv::Rect next_window(cv::Size frame);  // this frame's window into the noise field
+  void add_row(const std::uint8_t* s, int y, int x, int n, std::uint8_t* d) const;
   static constexpr int kMargin = 64;
   cv::Mat plus_, minus_;  // the positive and negative parts, 8UC3
   std::mt19937_64 rng_;

@@ -41,14 +41,6 @@ cv::Matx44d pose_matrix(const Pose2& p) {
   return cv::Matx44d(c, -s, 0.0, p.x, s, c, 0.0, p.y, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 0.0, 1.0);
 }
 
-// Distance from a floor point to an oriented rectangle (centre pose, half sizes); 0 inside.
-double rect_distance(Vec2 p, const Pose2& centre, double hx, double hy) {
-  const double c = std::cos(centre.theta), s = std::sin(centre.theta);
-  const double dx = p.x - centre.x, dy = p.y - centre.y;
-  const double lx = std::abs(c * dx + s * dy) - hx, ly = std::abs(-s * dx + c * dy) - hy;
-  return std::hypot(std::max(lx, 0.0), std::max(ly, 0.0));
-}
-
 struct Light {
   float dir[3];
   float ambient, diffuse;
@@ -114,6 +106,11 @@ struct SceneRenderer::Impl {
   } kept;
   OverheadRedraw redraw;
   Light light = make_light();
+  // The last lazy frame: the noise window it drew, or the whole noisy frame (blur needs it).
+  LazyOverheadFrame lazy;
+  bool lazy_noise = false, lazy_whole = false;
+  cv::Rect lazy_window;
+  cv::Mat lazy_frame;
 
   Impl(RenderContext& context, const Scenario& sc, std::uint64_t seed)
       : gl(context.impl()),
@@ -418,6 +415,50 @@ void SceneRenderer::render_overhead(const WorldSnapshot& snapshot, cv::Mat& out,
   }
 }
 
+const LazyOverheadFrame& SceneRenderer::render_overhead_lazy(const WorldSnapshot& snapshot,
+                                                             const OverheadOptions& options) {
+  Impl& m = *impl_;
+  m.lazy.renderer_ = this;
+  m.lazy_noise = m.lazy_whole = false;
+  if (options.noise && m.scenario.overhead.blur_sigma_px > 0.0) {
+    render_overhead(snapshot, m.lazy_frame, options);  // the blur reads every pixel
+    m.lazy_whole = true;
+    return m.lazy;
+  }
+  m.update_overhead(snapshot, options);
+  if (options.noise && m.noise().active()) {
+    m.lazy_noise = true;
+    m.lazy_window = m.noise().next_window(m.bgr.size());
+  }
+  return m.lazy;
+}
+
+cv::Size LazyOverheadFrame::size() const {
+  const auto& m = *renderer_->impl_;
+  return m.lazy_whole ? m.lazy_frame.size() : m.bgr.size();
+}
+
+void LazyOverheadFrame::half(cv::Mat& out) const {
+  const auto& m = *renderer_->impl_;
+  if (m.lazy_noise)
+    m.noise_field->apply_half(m.bgr, m.lazy_window, out);
+  else
+    cv::resize(m.lazy_whole ? m.lazy_frame : m.bgr, out, cv::Size(), 0.5, 0.5, cv::INTER_NEAREST);
+}
+
+void LazyOverheadFrame::region(const cv::Rect& r, cv::Mat& out) const {
+  const auto& m = *renderer_->impl_;
+  if (m.lazy_noise)
+    m.noise_field->apply_region(m.bgr, m.lazy_window, r, out);
+  else
+    out = (m.lazy_whole ? m.lazy_frame : m.bgr)(r);
+}
+
+void LazyOverheadFrame::whole(cv::Mat& out) const {
+  region(cv::Rect(cv::Point(0, 0), size()), out);
+  if (!renderer_->impl_->lazy_noise) out = out.clone();
+}
+
 cv::Mat SceneRenderer::render_overhead(const WorldSnapshot& snapshot,
                                        const OverheadOptions& options) {
   cv::Mat out;
@@ -431,34 +472,7 @@ CameraModel SceneRenderer::eye_model(const WorldSnapshot& snapshot, int robot_in
 }
 
 bool SceneRenderer::eye_blocked(const WorldSnapshot& snap, int robot_index) const {
-  const Scenario& sc = impl_->scenario;
-  const RobotSnapshot& me = snap.robots.at(static_cast<std::size_t>(robot_index));
-  const Vec3 e3 = eye_position(sc.eye, sc.robot_model, me.pose);
-  const Vec2 e{e3.x, e3.y};
-  const double near = sc.eye.near_m;
-  const BoxConfig& box = sc.box;
-  if (rect_distance(e, snap.box.pose, 0.5 * box.length_m, 0.5 * box.width_m) < near) return true;
-  if (box.markers.kind == MarkerKind::kCube) {
-    const double s = box.markers.size_m, along = 0.5 * box.length_m + 0.5 * s;
-    for (double sign : {1.0, -1.0}) {
-      const Vec2 c = to_world(snap.box.pose, sign * along, 0.0);
-      if (rect_distance(e, Pose2{c.x, c.y, snap.box.pose.theta}, 0.5 * s, 0.5 * s) < near)
-        return true;
-    }
-  }
-  if (rect_distance(e, snap.goal, 0.5 * sc.goal.size_x_m, 0.5 * sc.goal.size_y_m) < near)
-    return true;
-  for (std::size_t i = 0; i < snap.robots.size(); ++i) {
-    if (static_cast<int>(i) == robot_index) continue;
-    const Pose2& p = snap.robots[i].pose;
-    if (std::hypot(e.x - p.x, e.y - p.y) - sc.robot_model.body_radius_m < near) return true;
-  }
-  if (sc.arena.walls) {
-    const double wall =
-        std::min(std::min(e.x, sc.arena.width_m - e.x), std::min(e.y, sc.arena.length_m - e.y));
-    if (wall < near) return true;
-  }
-  return false;
+  return render::eye_blocked(impl_->scenario, snap, robot_index);
 }
 
 void SceneRenderer::render_eye(const WorldSnapshot& snap, int robot_index, ImageRgb& out) {

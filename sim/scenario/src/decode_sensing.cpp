@@ -86,6 +86,12 @@ void read_overhead(MapReader& top, const ArenaConfig& arena, OverheadCameraConfi
   r.finish();
 }
 
+void read_mode(MapReader& r, SensingMode& mode) {
+  int m = static_cast<int>(mode);
+  r.choice("mode", {"pixels", "projected"}, m);
+  mode = static_cast<SensingMode>(m);
+}
+
 void read_eye(MapReader& top, EyeCameraConfig& eye) {
   MapReader r(or_empty(top.take("eye")), "eye");
   r.integer("width_px", eye.width_px, kResolution);
@@ -97,6 +103,7 @@ void read_eye(MapReader& top, EyeCameraConfig& eye) {
   r.number("height_m", eye.height_m, Bounds::non_negative("m"));
   r.number("near_m", eye.near_m, Bounds::open(0.0, 1.0, "m"));
   r.number("rate_hz", eye.rate_hz, Bounds::open(0.0, 1000.0, "Hz"));
+  read_mode(r, eye.mode);
   r.finish();
 }
 
@@ -138,6 +145,8 @@ void read_observer(MapReader& top, ObserverConfig& obs) {
   r.number("min_blob_area_px", obs.min_blob_area_px, Bounds::non_negative("px²"));
   r.number("rate_hz", obs.rate_hz, Bounds::open(0.0, 1000.0, "Hz"));
   r.boolean("use_network", obs.use_network);
+  read_mode(r, obs.mode);
+  r.number("projected_noise_px", obs.projected_noise_px, Bounds::closed(0.0, 10.0, "px"));
   r.finish();
 }
 

@@ -8,10 +8,12 @@
 #include <cstdint>
 #include <stdexcept>
 
+#include "coop/observer/detector.hpp"
 #include "coop/platform/types.hpp"
 #include "coop/sim/geometry.hpp"
 #include "coop/sim/render/camera_model.hpp"
 #include "coop/sim/render/render_context.hpp"
+#include "coop/sim/render/scene_renderer.hpp"
 #include "coop/sim/scenario.hpp"
 #include "coop/sim/world.hpp"
 #include "coop/trial/placement.hpp"
@@ -19,6 +21,18 @@
 #include "coop/trial/stop.hpp"
 
 namespace coop::trial {
+
+/// The renderer's lazy Observer frame as the detector's pixel source.
+class LazySource final : public observer::FrameSource {
+ public:
+  explicit LazySource(const sim::render::LazyOverheadFrame& frame) : frame_(frame) {}
+  cv::Size size() const override { return frame_.size(); }
+  void half(cv::Mat& out) override { frame_.half(out); }
+  void region(const cv::Rect& r, cv::Mat& out) override { frame_.region(r, out); }
+
+ private:
+  const sim::render::LazyOverheadFrame& frame_;
+};
 
 // Seed streams of one trial: each consumer gets its own, derived from the trial seed.
 enum Stream : std::uint64_t {

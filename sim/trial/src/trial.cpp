@@ -15,6 +15,7 @@
 #include "coop/observer/detector.hpp"
 #include "coop/platform/sim/backend.hpp"
 #include "coop/sim/geometry.hpp"
+#include "coop/sim/projected/projected_sensing.hpp"
 #include "coop/sim/render/scene_renderer.hpp"
 #include "coop/sim/render/time_lapse.hpp"
 #include "coop/sim/world.hpp"
@@ -46,9 +47,24 @@ TrialOutput run_trial(const sim::Scenario& scenario, const TrialOptions& opt) {
   sc.floor = draw_floor(sc, placement, derive_seed(seed, kFloor));
 
   sim::World world(sc, derive_seed(seed, kWorld));
-  sim::render::SceneRenderer renderer(render_context(), sc, derive_seed(seed, kRender));
+  const bool media = !opt.media_stem.empty();
+  const bool projected_observer = sc.observer.mode == sim::SensingMode::kProjected;
+  const bool projected_eye = sc.eye.mode == sim::SensingMode::kProjected;
+  // The renderer (and its GL context) only when something is drawn.
+  std::unique_ptr<sim::render::SceneRenderer> renderer;
+  if (!projected_observer || !projected_eye || media)
+    renderer = std::make_unique<sim::render::SceneRenderer>(render_context(), sc,
+                                                            derive_seed(seed, kRender));
+  const sim::render::CameraModel camera = sim::render::overhead_camera_model(sc.overhead);
   observer::Detector detector(sc.observer);
-  detector.set_marker_sizes(marker_size_map(sc, renderer.overhead_model()));
+  std::unique_ptr<sim::projected::ProjectedObserver> projected;
+  if (projected_observer)
+    projected = std::make_unique<sim::projected::ProjectedObserver>(
+        sc, camera, marker_size_map(sc, camera), derive_seed(seed, kRender));
+  else
+    detector.set_marker_sizes(marker_size_map(sc, camera));
+  std::unique_ptr<sim::projected::ProjectedEye> eye_geometry;
+  if (projected_eye) eye_geometry = std::make_unique<sim::projected::ProjectedEye>(sc);
   observer::ObserverBoard board;
   platform_sim::StatusBoard statuses;
 
@@ -63,10 +79,13 @@ TrialOutput run_trial(const sim::Scenario& scenario, const TrialOptions& opt) {
   std::vector<std::unique_ptr<platform_sim::SimRobot>> robots;
   std::vector<Controller> controllers;
   TrialOutput out;
-  const platform_sim::EyeRenderFn eye = [&renderer, &out](const sim::WorldSnapshot& snap, int i,
-                                                          ImageRgb& img) {
+  const platform_sim::EyeRenderFn eye = [&renderer, &eye_geometry, &out](
+                                            const sim::WorldSnapshot& snap, int i, ImageRgb& img) {
     const auto t0 = std::chrono::steady_clock::now();
-    renderer.render_eye(snap, i, img);
+    if (eye_geometry)
+      eye_geometry->read(snap, i, img);
+    else
+      renderer->render_eye(snap, i, img);
     out.times.eye_render_s += seconds_since(t0);
   };
   for (std::size_t i = 0; i < sc.robots.size(); ++i) {
@@ -87,7 +106,6 @@ TrialOutput run_trial(const sim::Scenario& scenario, const TrialOptions& opt) {
   }
 
   // Media for people.
-  const bool media = !opt.media_stem.empty();
   if (media)
     std::filesystem::create_directories(std::filesystem::path(opt.media_stem).parent_path());
   std::unique_ptr<sim::render::VideoRecorder> video;
@@ -96,7 +114,7 @@ TrialOutput run_trial(const sim::Scenario& scenario, const TrialOptions& opt) {
     timelapse = std::make_unique<sim::render::TimeLapse>();
     sim::render::OverheadOptions bg;
     bg.draw_box = bg.draw_robots = bg.noise = false;
-    timelapse->set_background(renderer.render_overhead(world.snapshot(), bg));
+    timelapse->set_background(renderer->render_overhead(world.snapshot(), bg));
   }
   double next_timelapse_s = 0.0;
 
@@ -120,10 +138,20 @@ TrialOutput run_trial(const sim::Scenario& scenario, const TrialOptions& opt) {
     if (frames.due(step)) {
       const sim::WorldSnapshot snap = world.snapshot();
       auto t0 = std::chrono::steady_clock::now();
-      renderer.render_overhead(snap, frame);
-      out.times.overhead_render_s += seconds_since(t0);
-      t0 = std::chrono::steady_clock::now();
-      last = detector.detect(frame, ++seq, now);
+      if (projected) {
+        if (media) renderer->render_overhead(snap, frame);
+        out.times.overhead_render_s += seconds_since(t0);
+        t0 = std::chrono::steady_clock::now();
+        last = projected->detect(snap, ++seq, now);
+      } else {
+        // Noise only where the detector reads (the same pixels as a whole noisy frame there).
+        const sim::render::LazyOverheadFrame& lazy = renderer->render_overhead_lazy(snap);
+        if (media) lazy.whole(frame);
+        out.times.overhead_render_s += seconds_since(t0);
+        t0 = std::chrono::steady_clock::now();
+        LazySource source(lazy);
+        last = detector.detect(source, ++seq, now);
+      }
       out.times.detect_s += seconds_since(t0);
       have_frame = true;
       const ObserverPoints pts = last.points();
@@ -171,9 +199,14 @@ TrialOutput run_trial(const sim::Scenario& scenario, const TrialOptions& opt) {
 
   // The final instant, so paths and metrics end where the trial ended.
   const sim::WorldSnapshot end = world.snapshot();
-  {
-    renderer.render_overhead(end, frame);
+  if (projected) {
+    if (media) renderer->render_overhead(end, frame);
+    last = projected->detect(end, ++seq, end.time_s);
+  } else {
+    renderer->render_overhead(end, frame);
     last = detector.detect(frame, ++seq, end.time_s);
+  }
+  {
     out.trace.samples.push_back(sample_of(sc, end, last.points()));
     frames_seen.add(end.time_s, last.points());
     hash = mix_hash(hash, world.state_hash());
@@ -181,8 +214,7 @@ TrialOutput run_trial(const sim::Scenario& scenario, const TrialOptions& opt) {
   }
 
   rec.outcome = stop.stop ? Outcome::kSuccess : Outcome::kTimeout;
-  fill_record_end(rec, sc, renderer.overhead_model(), out.trace, end, placement.box, stop,
-                  frames_seen);
+  fill_record_end(rec, sc, camera, out.trace, end, placement.box, stop, frames_seen);
 
   // Behaviour statistics, all robots pooled.
   double total = 0.0;

@@ -40,6 +40,22 @@ struct Detections {
   ObserverPoints points() const;
 };
 
+/// Keeps markers A and B on their ends frame to frame: the two largest red blobs, A the one
+/// nearer the last frame's A; with no history, the smaller x (ties: smaller y). A lone blob is
+/// the nearer of the two once both were seen, else A.
+class MarkerLabels {
+ public:
+  /// `red`: the red blobs, largest first.
+  void label(const std::vector<Blob>& red, Blob& marker_a, Blob& marker_b);
+
+ private:
+  std::array<bool, 2> seen_{};          ///< marker A, B seen in some earlier frame
+  std::array<cv::Point2d, 2> last_px_;  ///< where A and B were last seen
+};
+
+/// Distance between two boxes' nearest edges (0 if they overlap), pixels.
+double box_gap(const cv::Rect& a, const cv::Rect& b);
+
 /// Tuning that is not in the scenario's `observer:` section.
 struct DetectorOptions {
   /// Red fragments closer than this fraction of the larger one's size (sqrt of its area) are
@@ -55,6 +71,32 @@ struct DetectorOptions {
   double split_area_factor = 1.35;
 };
 
+/// Where the detector reads a frame's pixels. The detector reads every second pixel of every
+/// second row, then full-resolution windows around what it found: a source may make only those
+/// pixels (the simulator adds its sensor noise only there) instead of a whole frame.
+class FrameSource {
+ public:
+  virtual ~FrameSource() = default;
+  virtual cv::Size size() const = 0;
+  /// Pixel (2x, 2y) of the frame at (x, y): BGR 8UC3 of cv::resize(frame, 0.5, INTER_NEAREST)'s
+  /// size.
+  virtual void half(cv::Mat& out) = 0;
+  /// The frame's pixels in `r` (inside the frame), BGR 8UC3; `out` may share the frame's memory.
+  virtual void region(const cv::Rect& r, cv::Mat& out) = 0;
+};
+
+/// A whole BGR frame as a FrameSource.
+class MatFrameSource final : public FrameSource {
+ public:
+  explicit MatFrameSource(const cv::Mat& bgr) : bgr_(bgr) {}
+  cv::Size size() const override { return bgr_.size(); }
+  void half(cv::Mat& out) override;
+  void region(const cv::Rect& r, cv::Mat& out) override { out = bgr_(r); }
+
+ private:
+  const cv::Mat& bgr_;
+};
+
 /// Finds markers, goal and robots in BGR frames. Keeps scratch buffers: one per thread.
 class Detector {
  public:
@@ -63,6 +105,8 @@ class Detector {
 
   /// Detects in an 8-bit 3-channel BGR frame (throws std::invalid_argument otherwise).
   Detections detect(const cv::Mat& bgr, std::uint32_t seq = 0, double stamp_s = 0.0);
+  /// The same detections from the pixels `source` makes (the same as from its whole frame).
+  Detections detect(FrameSource& source, std::uint32_t seq = 0, double stamp_s = 0.0);
 
   const sim::ObserverConfig& config() const { return config_; }
 
@@ -81,21 +125,19 @@ class Detector {
 
   void classify(const cv::Mat& hsv, int group, cv::Mat& bits) const;
   void add_fragments(const cv::Mat& mask, cv::Point offset, std::vector<Fragment>& out);
-  std::vector<Fragment> fragments_of(const cv::Mat& bgr, int cls);
+  std::vector<Fragment> fragments_of(FrameSource& source, int cls);
   std::vector<Blob> merge(std::vector<Fragment> frags) const;
-  void split_merged(const cv::Mat& bgr, std::vector<Blob>& red, bool& split);
-  void label_markers(const std::vector<Blob>& red, Detections& d);
+  void split_merged(FrameSource& source, std::vector<Blob>& red, bool& split);
 
   sim::ObserverConfig config_;
   DetectorOptions options_;
   std::vector<ClassGroup> groups_;  ///< class k lives in group k / 8, bit k % 8
   bool coarse_ = false;             ///< this frame was classified at half resolution
-  cv::Mat small_, hsv_, mask_, roi_hsv_, roi_bits_;
+  cv::Mat small_, hsv_, mask_, roi_bgr_, roi_hsv_, roi_bits_;
   std::vector<cv::Mat> bits_;  ///< per group, for the current frame
   std::vector<std::vector<cv::Point>> contours_;
   MarkerSizeMap sizes_;
-  std::array<bool, 2> seen_{};          ///< marker A, B seen in some earlier frame
-  std::array<cv::Point2d, 2> last_px_;  ///< where A and B were last seen
+  MarkerLabels labels_;
 };
 
 /// Splits one red blob that holds two markers along its principal axis. `expected_area_px2` is

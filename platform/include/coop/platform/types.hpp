@@ -24,6 +24,17 @@ struct IrReadings {
 };
 
 /// One camera frame, RGB24, rows top first.
+/// A red-blob scan made without pixels (the simulator's projected eye, docs/cameras.md): what
+/// detect_red_blob would count in the frame. Real cameras leave it invalid.
+struct RedScan {
+  bool valid = false;
+  double red_pixels = 0.0;      ///< pixels that pass the red test
+  double largest_pixels = 0.0;  ///< the largest red blob's pixels
+  double largest_x_px = 0.0;    ///< its centroid, pixel centres (0 = the first column's)
+  double largest_y_px = 0.0;
+  double mean_value = 0.0;  ///< mean HSV value of the frame, 0–1
+};
+
 struct ImageRgb {
   int width_px = 0;
   int height_px = 0;
@@ -32,6 +43,8 @@ struct ImageRgb {
   double stamp_s = 0.0;
   /// Increments with every new frame; 0 = no frame yet.
   std::uint32_t seq = 0;
+  /// When valid, `rgb` may be empty and the scan stands for it.
+  RedScan red_scan;
 };
 
 /// A point in the Observer's image, in pixels (x right, y down, origin at the top-left corner).

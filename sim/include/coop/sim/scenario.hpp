@@ -151,6 +151,10 @@ enum class EyeLens {
   kEquisolid,  ///< r = 2f·sin(θ/2): a wide-angle lens; the full width spans hfov
 };
 
+/// How a sensor's reading is made: from a rendered frame (the reference), or projected from the
+/// camera model and the scene's geometry with no frame drawn (sim/projected/, docs/cameras.md).
+enum class SensingMode { kPixels, kProjected };
+
 struct EyeCameraConfig {
   int width_px = 192;
   int height_px = 144;
@@ -159,6 +163,7 @@ struct EyeCameraConfig {
   double height_m = 0.025;
   double near_m = 0.012;
   double rate_hz = 10.0;
+  SensingMode mode = SensingMode::kPixels;
 };
 
 /// Hue–saturation–value thresholds on OpenCV's scale (H 0–180, S and V 0–255). A range whose
@@ -176,6 +181,10 @@ struct ObserverConfig {
   double rate_hz = 10.0;
   /// Use the UDP link instead of the in-process board (exercises the robots' network path).
   bool use_network = false;
+  SensingMode mode = SensingMode::kPixels;
+  /// Projected mode: SD of the Gaussian error added to each published point, pixels (the pixel
+  /// pipeline's centroid error on noisy, lens-resampled frames; docs/cameras.md).
+  double projected_noise_px = 0.3;
 };
 
 enum class StopKind { kBoxTouchesGoal, kCentroidWithinPx, kRobotDocked };

@@ -5,6 +5,7 @@
 #include <opencv2/core.hpp>
 
 #include "coop/sim/scenario.hpp"
+#include "coop/sim/world.hpp"
 
 namespace coop::sim::render {
 
@@ -48,5 +49,10 @@ Vec3 eye_position(const EyeCameraConfig& eye, const RobotModel& model, const Pos
 /// source that EyeLensMap remaps (eye_lens.hpp).
 CameraModel eye_camera_model(const EyeCameraConfig& eye, const RobotModel& model,
                              const Pose2& robot_pose);
+
+/// True when robot `robot_index`'s lens is within the eye's near plane of the box, its cubes,
+/// the goal, a wall or another robot: the real camera sees black there (SceneRenderer draws
+/// kBlockedEyeColour; the projected eye reads dark).
+bool eye_blocked(const Scenario& scenario, const WorldSnapshot& snapshot, int robot_index);
 
 }  // namespace coop::sim::render

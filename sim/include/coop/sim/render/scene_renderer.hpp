@@ -59,6 +59,27 @@ struct PinholeView {
   cv::Size size;  ///< its size, larger than the frame where barrel distortion needs it
 };
 
+class SceneRenderer;
+
+/// One Observer frame whose pixels are made only where they are read: the noise-free frame is
+/// drawn as render_overhead draws it, and the sensor noise is added only to the pixels asked
+/// for, from this frame's draw of the noise. Every pixel equals render_overhead's frame there.
+/// Valid until the renderer's next overhead call.
+class LazyOverheadFrame {
+ public:
+  cv::Size size() const;
+  /// Pixel (2x, 2y) at (x, y), as cv::resize(frame, 0.5, INTER_NEAREST) gives it.
+  void half(cv::Mat& out) const;
+  /// The pixels of `r` (inside the frame).
+  void region(const cv::Rect& r, cv::Mat& out) const;
+  /// The whole frame.
+  void whole(cv::Mat& out) const;
+
+ private:
+  friend class SceneRenderer;
+  const SceneRenderer* renderer_ = nullptr;
+};
+
 /// Draws one scenario's scene. Owns one framebuffer per camera (overhead + one per robot eye)
 /// in the caller's RenderContext, which must outlive it. Not thread-safe.
 class SceneRenderer {
@@ -82,6 +103,9 @@ class SceneRenderer {
   cv::Mat render_overhead(const WorldSnapshot& snapshot, const OverheadOptions& options = {});
   void render_overhead(const WorldSnapshot& snapshot, cv::Mat& out_bgr,
                        const OverheadOptions& options = {});
+  /// The same frame (the same draw of the noise), its pixels made on demand.
+  const LazyOverheadFrame& render_overhead_lazy(const WorldSnapshot& snapshot,
+                                                const OverheadOptions& options = {});
   /// Only the GL part: draws the pinhole view and reads it back; RGBA 8UC4 of
   /// overhead_pinhole_view().size, valid until the next call. (Benchmarks; lens-free tests.)
   const cv::Mat& render_overhead_rgba(const WorldSnapshot& snapshot,
@@ -101,6 +125,7 @@ class SceneRenderer {
   const Scenario& scenario() const;
 
  private:
+  friend class LazyOverheadFrame;
   struct Impl;
   std::unique_ptr<Impl> impl_;
 };

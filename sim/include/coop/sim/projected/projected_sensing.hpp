@@ -1,0 +1,66 @@
+// Projected sensing: the Observer's points and the robot eye's red-blob reading computed from the
+// camera models and the scene's geometry, with no frame drawn (`observer.mode: projected`,
+// `eye.mode: projected`; docs/cameras.md). The rendered pipeline is the reference; the
+// equivalence test (tests/projected/) holds these to it.
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <random>
+
+#include "coop/observer/detector.hpp"
+#include "coop/observer/marker_size.hpp"
+#include "coop/platform/types.hpp"
+#include "coop/sim/render/camera_model.hpp"
+#include "coop/sim/scenario.hpp"
+#include "coop/sim/world.hpp"
+
+namespace coop::sim::projected {
+
+/// The Observer without pixels. Per snapshot: each marker's, the goal's and each robot LED's
+/// visible faces projected through the webcam model (lens included), minus what nearer solids
+/// hide; then the pixel Observer's rules: a blob under min_blob_area_px is not seen, two markers
+/// whose boxes are as near as the detector's merge gap are one blob, split in two with
+/// split_blob when it is as large as the size map says two markers are, and the labels kept
+/// on their ends by observer::MarkerLabels. A Gaussian error of observer.projected_noise_px
+/// stands in for the sensor noise.
+class ProjectedObserver {
+ public:
+  ProjectedObserver(const Scenario& scenario, const render::CameraModel& camera,
+                    observer::MarkerSizeMap sizes, std::uint64_t noise_seed,
+                    observer::DetectorOptions options = {});
+  observer::Detections detect(const WorldSnapshot& snapshot, std::uint32_t seq, double stamp_s);
+  /// The same without the noise and without touching the labels' or the noise's state: the
+  /// blobs the geometry gives (tests).
+  observer::Detections detect_exact(const WorldSnapshot& snapshot);
+
+ private:
+  void measure(const WorldSnapshot& snapshot, observer::Detections& d,
+               std::vector<observer::Blob>& red);
+
+  const Scenario& scenario_;
+  render::CameraModel camera_;
+  observer::MarkerSizeMap sizes_;
+  observer::DetectorOptions options_;
+  observer::MarkerLabels labels_;
+  std::mt19937_64 rng_;
+};
+
+/// The robot eye's red-blob reading without pixels: the markers' visible faces projected
+/// through the eye's model (pinhole or the equisolid wide lens), minus what other robots, the
+/// goal and the box hide, as the pixel counts detect_red_blob would find: red pixels, the
+/// largest marker's area and centroid; dark when the lens is pressed against something.
+class ProjectedEye {
+ public:
+  explicit ProjectedEye(const Scenario& scenario);
+  ~ProjectedEye();
+  /// Fills `frame` (size, no pixels, `red_scan`) for snapshot.robots[robot_index].
+  void read(const WorldSnapshot& snapshot, int robot_index, ImageRgb& frame) const;
+
+ private:
+  struct Lens;
+  const Scenario& scenario_;
+  std::unique_ptr<Lens> lens_;
+};
+
+}  // namespace coop::sim::projected

@@ -1,0 +1,291 @@
+#include "coop/sim/projected/projected_sensing.hpp"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+
+#include <opencv2/imgproc.hpp>
+
+#include "coop/sim/projected/solids.hpp"
+#include "coop/sim/render/eye_lens.hpp"
+#include "regions.hpp"
+
+namespace coop::sim::projected {
+namespace {
+
+/// OpenCV's lens model (k1, k2, p1, p2, k3) on normalised coordinates, as cv::projectPoints.
+cv::Point2d distort_project(const cv::Vec3d& c, const cv::Matx33d& K, const double k[5]) {
+  const double x = c[0] / c[2], y = c[1] / c[2];
+  const double r2 = x * x + y * y, r4 = r2 * r2, r6 = r4 * r2;
+  const double radial = 1 + k[0] * r2 + k[1] * r4 + k[4] * r6;
+  const double xd = x * radial + 2 * k[2] * x * y + k[3] * (r2 + 2 * x * x);
+  const double yd = y * radial + k[2] * (r2 + 2 * y * y) + 2 * k[3] * x * y;
+  return {K(0, 0) * xd + K(0, 2), K(1, 1) * yd + K(1, 2)};
+}
+
+Projector overhead_projector(const render::CameraModel& cam, const double* k) {
+  Projector p;
+  p.R = cam.R;
+  p.t = cam.tvec;
+  p.centre = {cam.position.x, cam.position.y, cam.position.z};
+  p.near_m = cam.near_m;
+  p.size = cv::Size(cam.width_px, cam.height_px);
+  const cv::Matx33d K = cam.K;
+  p.image = [K, k](const cv::Vec3d& c) { return distort_project(c, K, k); };
+  p.edge_steps = 2;
+  return p;
+}
+
+/// A blob from a marker's (or the goal's, or an LED's) regions: moments summed, the box of the
+/// images, the area as findContours' polygon through the boundary pixels' centres measures it
+/// (about half a pixel inside the edge all round: area − perimeter / 2).
+struct Gathered {
+  Moments m;
+  double perimeter = 0;
+  cv::Rect2d box;
+  bool any = false;
+  std::vector<const Region*> regions;
+
+  void add(const Region& r) {
+    m += r.visible;
+    regions.push_back(&r);
+    std::vector<cv::Point2f> pts(r.image.begin(), r.image.end());
+    const cv::Rect2d b = cv::boundingRect(pts);
+    box = any ? (box | b) : b;
+    any = true;
+  }
+  double contour_area() const {
+    std::vector<cv::Point2f> pts;
+    for (const Region* r : regions) pts.insert(pts.end(), r->image.begin(), r->image.end());
+    if (pts.size() < 3) return 0;
+    std::vector<cv::Point2f> hull;
+    cv::convexHull(pts, hull);
+    return m.m00 - 0.5 * cv::arcLength(hull, true) + 1.0;
+  }
+  observer::Blob blob(double area) const {
+    observer::Blob b;
+    b.valid = true;
+    b.centroid_px = cv::Point2d(m.m10 / m.m00, m.m01 / m.m00);
+    b.area_px = area;
+    // The pixels whose centres lie inside (cv::boundingRect of the contour).
+    const int x0 = static_cast<int>(std::ceil(box.x)), y0 = static_cast<int>(std::ceil(box.y));
+    const int x1 = static_cast<int>(std::floor(box.x + box.width));
+    const int y1 = static_cast<int>(std::floor(box.y + box.height));
+    b.bbox = cv::Rect(x0, y0, std::max(1, x1 - x0 + 1), std::max(1, y1 - y0 + 1));
+    return b;
+  }
+};
+
+/// The regions rasterised into a mask over `box` (for split_blob), 8-bit sub-pixel fills.
+cv::Mat rasterise(const std::vector<const Region*>& regions, const cv::Rect& box) {
+  constexpr int kShift = 8;
+  auto fill = [&](cv::Mat& m, const Polygon& p, int value) {
+    std::vector<cv::Point> pts;
+    for (const cv::Point2d& q : p)
+      pts.emplace_back(static_cast<int>(std::lround((q.x - box.x) * (1 << kShift))),
+                       static_cast<int>(std::lround((q.y - box.y) * (1 << kShift))));
+    cv::fillPoly(m, std::vector<std::vector<cv::Point>>{pts}, cv::Scalar(value), cv::LINE_8,
+                 kShift);
+  };
+  cv::Mat mask(box.size(), CV_8U, cv::Scalar(0)), one(box.size(), CV_8U);
+  for (const Region* r : regions) {
+    one.setTo(0);
+    fill(one, r->image, 1);
+    for (const Polygon& h : r->hidden) fill(one, h, 0);
+    mask |= one;
+  }
+  return mask;
+}
+
+}  // namespace
+
+ProjectedObserver::ProjectedObserver(const Scenario& scenario, const render::CameraModel& camera,
+                                     observer::MarkerSizeMap sizes, std::uint64_t noise_seed,
+                                     observer::DetectorOptions options)
+    : scenario_(scenario),
+      camera_(camera),
+      sizes_(std::move(sizes)),
+      options_(options),
+      rng_(noise_seed) {}
+
+void ProjectedObserver::measure(const WorldSnapshot& snap, observer::Detections& d,
+                                std::vector<observer::Blob>& red) {
+  double k[5] = {0, 0, 0, 0, 0};
+  for (int i = 0; i < 5 && i < camera_.dist.cols * camera_.dist.rows; ++i)
+    k[i] = camera_.dist.at<double>(i);
+  const Projector cam = overhead_projector(camera_, k);
+  const std::vector<Solid> solids = scene_solids(scenario_, snap);
+  const std::vector<Region> regions = visible_regions(solids, cam);
+
+  std::array<Gathered, 2> markers;
+  Gathered goal;
+  std::vector<Gathered> leds(snap.robots.size());
+  for (const Region& r : regions) {
+    switch (r.face->cls) {
+      case FaceClass::kMarkerA:
+        markers[0].add(r);
+        break;
+      case FaceClass::kMarkerB:
+        markers[1].add(r);
+        break;
+      case FaceClass::kGoal:
+        goal.add(r);
+        break;
+      case FaceClass::kLed:
+        leds[static_cast<std::size_t>(r.face->robot)].add(r);
+        break;
+      case FaceClass::kNone:
+        break;
+    }
+  }
+  const double min_area = scenario_.observer.min_blob_area_px;
+  auto seen = [&](const Gathered& g, double& area) {
+    if (!g.any || g.m.m00 <= 0) return false;
+    area = g.contour_area();
+    return area >= min_area;
+  };
+
+  // The red blobs as the detector's merge would leave them.
+  std::array<double, 2> area{};
+  std::array<bool, 2> valid{};
+  for (int i = 0; i < 2; ++i) valid[i] = seen(markers[i], area[i]);
+  if (valid[0] && valid[1]) {
+    const observer::Blob a = markers[0].blob(area[0]), b = markers[1].blob(area[1]);
+    const double gap = observer::box_gap(a.bbox, b.bbox);
+    if (gap <= options_.merge_gap_frac * std::sqrt(std::max(area[0], area[1]))) {
+      Gathered both = markers[0];
+      for (const Region* r : markers[1].regions) both.add(*r);
+      const observer::Blob merged = both.blob(area[0] + area[1]);
+      const double expected = sizes_.area_at(merged.centroid_px);
+      red.push_back(merged);
+      if (!sizes_.empty() && expected > 0.0 &&
+          merged.area_px >= options_.split_area_factor * expected) {
+        const cv::Mat mask = rasterise(both.regions, merged.bbox);
+        const std::array<observer::Blob, 2> halves = observer::split_blob(mask, merged, expected);
+        if (halves[0].valid && halves[1].valid) {
+          red.assign(halves.begin(), halves.end());
+          d.split = true;
+        }
+      }
+      d.red_candidates = 1;
+    } else {
+      red = {a, b};
+      d.red_candidates = 2;
+    }
+  } else {
+    for (int i = 0; i < 2; ++i)
+      if (valid[i]) red.push_back(markers[static_cast<std::size_t>(i)].blob(area[i]));
+    d.red_candidates = static_cast<int>(red.size());
+  }
+  std::sort(red.begin(), red.end(),
+            [](const observer::Blob& a, const observer::Blob& b) { return a.area_px > b.area_px; });
+
+  double goal_area = 0;
+  if (seen(goal, goal_area)) d.goal = goal.blob(goal_area);
+  for (const auto& [id, range] : scenario_.observer.robot_colours) {
+    (void)range;
+    observer::Blob b;
+    for (std::size_t i = 0; i < snap.robots.size(); ++i) {
+      double a = 0;
+      if (snap.robots[i].id == id && seen(leds[i], a)) b = leds[i].blob(a);
+    }
+    d.robots.emplace_back(id, b);
+  }
+}
+
+observer::Detections ProjectedObserver::detect(const WorldSnapshot& snap, std::uint32_t seq,
+                                               double stamp_s) {
+  observer::Detections d;
+  d.seq = seq;
+  d.stamp_s = stamp_s;
+  std::vector<observer::Blob> red;
+  measure(snap, d, red);
+  // The pixel pipeline's error on noisy, resampled frames, drawn in a fixed order.
+  const double sd = scenario_.observer.projected_noise_px;
+  std::normal_distribution<double> noise(0.0, sd > 0 ? sd : 1.0);
+  auto jitter = [&](observer::Blob& b) {
+    const double dx = noise(rng_);
+    const double dy = noise(rng_);
+    if (b.valid && sd > 0) b.centroid_px += cv::Point2d(dx, dy);
+  };
+  for (observer::Blob& b : red) jitter(b);
+  labels_.label(red, d.marker_a, d.marker_b);
+  jitter(d.goal);
+  for (auto& r : d.robots) jitter(r.second);
+  return d;
+}
+
+observer::Detections ProjectedObserver::detect_exact(const WorldSnapshot& snap) {
+  observer::Detections d;
+  std::vector<observer::Blob> red;
+  measure(snap, d, red);
+  if (red.size() > 0) d.marker_a = red[0];
+  if (red.size() > 1) d.marker_b = red[1];
+  return d;
+}
+
+// The eye: its pinhole source model per snapshot, and the equisolid lens's mapping.
+struct ProjectedEye::Lens {
+  explicit Lens(const EyeCameraConfig& eye) : map(eye) {}
+  render::EyeLensMap map;
+};
+
+ProjectedEye::ProjectedEye(const Scenario& scenario)
+    : scenario_(scenario), lens_(std::make_unique<Lens>(scenario.eye)) {}
+
+ProjectedEye::~ProjectedEye() = default;
+
+void ProjectedEye::read(const WorldSnapshot& snap, int robot_index, ImageRgb& frame) const {
+  const EyeCameraConfig& eye = scenario_.eye;
+  frame.width_px = eye.width_px;
+  frame.height_px = eye.height_px;
+  frame.rgb.clear();
+  frame.stamp_s = snap.time_s;
+  RedScan& scan = frame.red_scan;
+  scan = RedScan{};
+  scan.valid = true;
+  if (render::eye_blocked(scenario_, snap, robot_index)) {
+    scan.mean_value = 6.0 / 255.0;  // kBlockedEyeColour's brightest channel
+    return;
+  }
+  // Not pressed against anything: the frame is lit (the dark test never trips in the renders).
+  scan.mean_value = 0.5;
+  const render::CameraModel cam = render::eye_camera_model(
+      eye, scenario_.robot_model, snap.robots.at(static_cast<std::size_t>(robot_index)).pose);
+  Projector p;
+  p.R = cam.R;
+  p.t = cam.tvec;
+  p.centre = {cam.position.x, cam.position.y, cam.position.z};
+  p.near_m = eye.near_m;
+  p.size = cv::Size(eye.width_px, eye.height_px);
+  if (lens_->map.pinhole()) {
+    const cv::Matx33d K = cam.K;
+    p.image = [K](const cv::Vec3d& c) {
+      return cv::Point2d(K(0, 0) * c[0] / c[2] + K(0, 2), K(1, 1) * c[1] / c[2] + K(1, 2));
+    };
+    p.edge_steps = 1;
+  } else {
+    const render::EyeLensMap* map = &lens_->map;
+    p.image = [map](const cv::Vec3d& c) { return map->project(c); };
+    p.edge_steps = 8;
+  }
+  std::vector<Solid> solids = scene_solids(scenario_, snap);
+  // The eye's own body is behind the lens plane: it hides nothing.
+  solids.erase(std::remove_if(solids.begin(), solids.end(),
+                              [&](const Solid& s) { return s.robot == robot_index; }),
+               solids.end());
+  std::array<Moments, 2> m;
+  for (const Region& r : visible_regions(solids, p)) {
+    if (r.face->cls == FaceClass::kMarkerA) m[0] += r.visible;
+    if (r.face->cls == FaceClass::kMarkerB) m[1] += r.visible;
+  }
+  scan.red_pixels = m[0].m00 + m[1].m00;
+  const Moments& big = m[0].m00 >= m[1].m00 ? m[0] : m[1];
+  if (big.m00 > 0.5) {
+    scan.largest_pixels = big.m00;
+    scan.largest_x_px = big.m10 / big.m00;
+    scan.largest_y_px = big.m01 / big.m00;
+  }
+}
+
+}  // namespace coop::sim::projected
