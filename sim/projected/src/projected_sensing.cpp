@@ -56,11 +56,17 @@ struct Gathered {
   }
   double contour_area() const {
     std::vector<cv::Point2f> pts;
-    for (const Region* r : regions) pts.insert(pts.end(), r->image.begin(), r->image.end());
-    if (pts.size() < 3) return 0;
+    double unhidden = 0;
+    for (const Region* r : regions) {
+      pts.insert(pts.end(), r->image.begin(), r->image.end());
+      unhidden += moments_of(r->image).m00;
+    }
+    if (pts.size() < 3 || !(unhidden > 0)) return 0;
     std::vector<cv::Point2f> hull;
     cv::convexHull(pts, hull);
-    return m.m00 - 0.5 * cv::arcLength(hull, true) + 1.0;
+    // A partly hidden blob's outline: the whole one's scaled as by the area seen.
+    const double perimeter = cv::arcLength(hull, true) * std::sqrt(std::min(1.0, m.m00 / unhidden));
+    return std::max(0.0, m.m00 - 0.5 * perimeter + 1.0);
   }
   observer::Blob blob(double area) const {
     observer::Blob b;
@@ -268,6 +274,10 @@ void ProjectedEye::read(const WorldSnapshot& snap, int robot_index, ImageRgb& fr
     const render::EyeLensMap* map = &lens_->map;
     p.image = [map](const cv::Vec3d& c) { return map->project(c); };
     p.edge_steps = 8;
+    // The lens image is remapped from a pinhole source: nothing beyond that source is drawn.
+    const cv::Size src = map->source_size();
+    p.tan_x = 0.5 * src.width / map->focal_px();
+    p.tan_y = 0.5 * src.height / map->focal_px();
   }
   std::vector<Solid> solids = scene_solids(scenario_, snap);
   // The eye's own body is behind the lens plane: it hides nothing.
@@ -275,11 +285,28 @@ void ProjectedEye::read(const WorldSnapshot& snap, int robot_index, ImageRgb& fr
                               [&](const Solid& s) { return s.robot == robot_index; }),
                solids.end());
   std::array<Moments, 2> m;
+  std::array<cv::Rect2d, 2> box;
+  std::array<bool, 2> any{};
   for (const Region& r : visible_regions(solids, p)) {
-    if (r.face->cls == FaceClass::kMarkerA) m[0] += r.visible;
-    if (r.face->cls == FaceClass::kMarkerB) m[1] += r.visible;
+    const int k = r.face->cls == FaceClass::kMarkerA   ? 0
+                  : r.face->cls == FaceClass::kMarkerB ? 1
+                                                       : -1;
+    if (k < 0) continue;
+    m[k] += r.visible;
+    std::vector<cv::Point2f> pts(r.image.begin(), r.image.end());
+    const cv::Rect2d b = cv::boundingRect(pts);
+    box[k] = any[k] ? (box[k] | b) : b;
+    any[k] = true;
   }
   scan.red_pixels = m[0].m00 + m[1].m00;
+  // Markers whose images touch are one 4-connected blob.
+  if (any[0] && any[1]) {
+    const cv::Rect2d grown(box[0].x - 1, box[0].y - 1, box[0].width + 2, box[0].height + 2);
+    if ((grown & box[1]).area() > 0) {
+      m[0] += m[1];
+      m[1] = Moments{};
+    }
+  }
   const Moments& big = m[0].m00 >= m[1].m00 ? m[0] : m[1];
   if (big.m00 > 0.5) {
     scan.largest_pixels = big.m00;

@@ -114,17 +114,29 @@ bool overlap(const cv::Rect2d& a, const cv::Rect2d& b) {
          b.y <= a.y + a.height;
 }
 
-/// A camera-frame polygon clipped at z ≥ near.
-std::vector<cv::Vec3d> clip_near(const std::vector<cv::Vec3d>& in, double near) {
+/// A camera-frame polygon clipped to a · p + b ≥ 0.
+std::vector<cv::Vec3d> clip_plane(const std::vector<cv::Vec3d>& in, const cv::Vec3d& a, double b) {
   std::vector<cv::Vec3d> out;
   for (std::size_t k = 0; k < in.size(); ++k) {
     const cv::Vec3d& p = in[k];
     const cv::Vec3d& q = in[(k + 1) % in.size()];
-    const double sp = p[2] - near, sq = q[2] - near;
+    const double sp = a.dot(p) + b, sq = a.dot(q) + b;
     if (sp >= 0) out.push_back(p);
     if ((sp >= 0) != (sq >= 0)) out.push_back(p + (q - p) * (sp / (sp - sq)));
   }
   return out;
+}
+
+/// Clipped at z ≥ near and to the drawn frustum.
+std::vector<cv::Vec3d> clip_view(std::vector<cv::Vec3d> pts, const Projector& cam) {
+  pts = clip_plane(pts, {0, 0, 1}, -cam.near_m);
+  if (cam.tan_x > 0) {
+    pts = clip_plane(pts, {-1, 0, cam.tan_x}, 0);
+    pts = clip_plane(pts, {1, 0, cam.tan_x}, 0);
+    pts = clip_plane(pts, {0, -1, cam.tan_y}, 0);
+    pts = clip_plane(pts, {0, 1, cam.tan_y}, 0);
+  }
+  return pts;
 }
 
 /// The image of a camera-frame polygon, each edge followed in `steps` pieces.
@@ -184,7 +196,7 @@ std::vector<Region> visible_regions(const std::vector<Solid>& solids, const Proj
       if (f.vertices.size() < 3 || f.normal.dot(cam.centre - f.vertices[0]) <= 1e-9) continue;
       std::vector<cv::Vec3d> cam_pts;
       for (const cv::Vec3d& v : f.vertices) cam_pts.push_back(cam.R * v + cam.t);
-      cam_pts = clip_near(cam_pts, cam.near_m);
+      cam_pts = clip_view(std::move(cam_pts), cam);
       if (cam_pts.size() < 3) continue;
       Region r;
       r.face = &f;

@@ -38,6 +38,9 @@ struct Projector {
   std::function<cv::Point2d(const cv::Vec3d&)> image;
   /// Pieces each projected edge is cut into, so a lens's curved image of it is followed.
   int edge_steps = 1;
+  /// If > 0: only rays with |x/z| ≤ tan_x and |y/z| ≤ tan_y are drawn (the pinhole a wide lens
+  /// is remapped from sees no further).
+  double tan_x = 0, tan_y = 0;
 };
 
 /// One coloured face as the camera sees it: its image clipped to the frame, and the parts of
