@@ -1,0 +1,62 @@
+// Pixel mode's trace bytes are the reference: speed work must not move them. The constants are
+// the FNV-1a hashes of the trace files that main's build wrote before the lazy noise and the
+// FrameSource detector (`coop run scenarios/exp_a.yaml --trial 1 --set
+// experiment.time_limit_s=12`, and the same for exp_c).
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <cstdint>
+#include <filesystem>
+#include <fstream>
+#include <iterator>
+#include <string>
+
+#include "coop/sim/scenario_loader.hpp"
+#include "coop/trial/record.hpp"
+#include "coop/trial/trial.hpp"
+
+namespace coop::trial {
+namespace {
+
+std::uint64_t fnv1a(const std::string& bytes) {
+  std::uint64_t h = 0xcbf29ce484222325ull;
+  for (unsigned char c : bytes) {
+    h ^= c;
+    h *= 0x100000001b3ull;
+  }
+  return h;
+}
+
+std::uint64_t trace_hash(const char* file, const std::vector<sim::Override>& extra = {}) {
+  std::vector<sim::Override> overrides = {{"experiment.time_limit_s", "12"}};
+  overrides.insert(overrides.end(), extra.begin(), extra.end());
+  TrialOptions opt;
+  opt.trial = 1;
+  const TrialOutput out = run_trial(sim::load_scenario(file, overrides), opt);
+  static int calls = 0;
+  const auto dir = std::filesystem::temp_directory_path() /
+                   ("coop_trace_bytes_" + std::to_string(getpid()) + "_" + std::to_string(++calls));
+  std::filesystem::create_directories(dir);
+  const std::string path = (dir / "trace.csv").string();
+  write_trace_csv(out.trace, path);
+  std::ifstream in(path, std::ios::binary);
+  const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  std::filesystem::remove_all(dir);
+  return fnv1a(bytes);
+}
+
+TEST(TraceBytes, PixelModeTracesAreMainsBytes) {
+  EXPECT_EQ(trace_hash("scenarios/exp_a.yaml"), 0xfd446063756e8db6ull);  // patches, arena 1
+  EXPECT_EQ(trace_hash("scenarios/exp_c.yaml"), 0x4ab7678695716f67ull);  // cubes, arena 2
+}
+
+TEST(TraceBytes, ProjectedModeIsDeterministicAndDiffersFromPixels) {
+  const std::vector<sim::Override> projected = {{"observer.mode", "projected"},
+                                                {"eye.mode", "projected"}};
+  const std::uint64_t a = trace_hash("scenarios/exp_a.yaml", projected);
+  EXPECT_EQ(a, trace_hash("scenarios/exp_a.yaml", projected));
+  EXPECT_NE(a, 0xfd446063756e8db6ull);
+}
+
+}  // namespace
+}  // namespace coop::trial
