@@ -8,6 +8,7 @@
 
 #include <chrono>
 #include <cstdlib>
+#include <ctime>
 #include <fstream>
 #include <string>
 #include <vector>
@@ -34,9 +35,15 @@ double peak_rss_mib() {
   return 0.0;
 }
 
+double thread_cpu_s() {
+  timespec t{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+  return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
+}
+
 // What the child reports back through a pipe.
 struct ChildResult {
-  double wall_s = 0, sim_s = 0, peak_mib = 0;
+  double wall_s = 0, cpu_s = 0, sim_s = 0, peak_mib = 0;
   double render_s = 0, detect_s = 0, eye_s = 0, control_s = 0, physics_s = 0;
   double obs_frames = 0, eye_frames = 0, steps = 0, success = 0, obs_hz = 0;
   int ok = 0;
@@ -55,7 +62,9 @@ ChildResult run_in_child(const std::vector<coop::sim::Override>& overrides, int 
       coop::trial::TrialOptions opt;
       opt.trial = trial;
       const auto t0 = std::chrono::steady_clock::now();
+      const double c0 = thread_cpu_s();
       const coop::trial::TrialOutput out = coop::trial::run_trial(sc, opt);
+      r.cpu_s = thread_cpu_s() - c0;
       r.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
       r.sim_s = out.record.sim_time_s;
       r.peak_mib = peak_rss_mib();
@@ -106,6 +115,11 @@ void BM_ExpATrial(benchmark::State& state) {
   }
   state.counters["sim_s"] = r.sim_s;
   state.counters["rtf"] = r.sim_s / r.wall_s;  // simulated seconds per wall second, one core
+  // Per CPU second of the trial's thread: on a shared machine the wall clock also counts the
+  // others' work.
+  state.counters["rtf_cpu"] = r.sim_s / r.cpu_s;
+  // The child's own peak: the libraries the parent loaded count only where the child touched
+  // them (a fresh `coop run` process adds ~120 MiB of shared-library pages, docs/experiments.md).
   state.counters["peak_MiB"] = r.peak_mib;
   state.counters["obs_hz"] = r.obs_hz;
   state.counters["obs_frames"] = r.obs_frames;
@@ -113,7 +127,7 @@ void BM_ExpATrial(benchmark::State& state) {
   state.counters["ms_render_per_frame"] = 1000.0 * r.render_s / std::max(1.0, r.obs_frames);
   state.counters["ms_detect_per_frame"] = 1000.0 * r.detect_s / std::max(1.0, r.obs_frames);
   state.counters["ms_eye_per_frame"] = 1000.0 * r.eye_s / std::max(1.0, r.eye_frames);
-  state.counters["us_per_step"] = 1e6 * r.wall_s / std::max(1.0, r.steps);
+  state.counters["us_per_step_cpu"] = 1e6 * r.cpu_s / std::max(1.0, r.steps);
   const double parts = r.render_s + r.detect_s + r.eye_s + r.control_s + r.physics_s;
   state.counters["share_observer"] = (r.render_s + r.detect_s) / std::max(1e-9, parts);
   state.counters["share_physics"] = r.physics_s / std::max(1e-9, parts);

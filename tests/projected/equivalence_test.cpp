@@ -167,7 +167,8 @@ Tally run_scenario(const std::string& file, EyeLens lens) {
   const Scenario sc = load_scenario(file, overrides);
   render::SceneRenderer renderer(context(), sc, 11);
   const auto sizes = trial::marker_size_map(sc, renderer.overhead_model());
-  projected::ProjectedObserver proj(sc, renderer.overhead_model(), sizes, 1);
+  projected::ProjectedObserver proj(
+      sc, renderer.overhead_model(), [&sizes] { return sizes; }, 1);
   projected::ProjectedEye eye(sc);
   const RedBlobConfig blob_config = RedBlobConfig::from_params(sc.behavior);
   Tally t;

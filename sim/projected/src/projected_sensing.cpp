@@ -103,14 +103,28 @@ cv::Mat rasterise(const std::vector<const Region*>& regions, const cv::Rect& box
   return mask;
 }
 
+bool same_pose(const Pose2& a, const Pose2& b) {
+  return a.x == b.x && a.y == b.y && a.theta == b.theta;
+}
+
+/// The same solids: every pose equal.
+bool same_scene(const WorldSnapshot& a, const WorldSnapshot& b) {
+  if (a.robots.size() != b.robots.size() || !same_pose(a.box.pose, b.box.pose) ||
+      !same_pose(a.goal, b.goal))
+    return false;
+  for (std::size_t i = 0; i < a.robots.size(); ++i)
+    if (!same_pose(a.robots[i].pose, b.robots[i].pose)) return false;
+  return true;
+}
+
 }  // namespace
 
 ProjectedObserver::ProjectedObserver(const Scenario& scenario, const render::CameraModel& camera,
-                                     observer::MarkerSizeMap sizes, std::uint64_t noise_seed,
-                                     observer::DetectorOptions options)
+                                     std::function<observer::MarkerSizeMap()> sizes,
+                                     std::uint64_t noise_seed, observer::DetectorOptions options)
     : scenario_(scenario),
       camera_(camera),
-      sizes_(std::move(sizes)),
+      build_sizes_(std::move(sizes)),
       options_(options),
       rng_(noise_seed) {}
 
@@ -162,6 +176,8 @@ void ProjectedObserver::measure(const WorldSnapshot& snap, observer::Detections&
       Gathered both = markers[0];
       for (const Region* r : markers[1].regions) both.add(*r);
       const observer::Blob merged = both.blob(area[0] + area[1]);
+      if (!have_sizes_ && build_sizes_) sizes_ = build_sizes_();
+      have_sizes_ = true;
       const double expected = sizes_.area_at(merged.centroid_px);
       red.push_back(merged);
       if (!sizes_.empty() && expected > 0.0 &&
@@ -273,21 +289,33 @@ void ProjectedEye::read(const WorldSnapshot& snap, int robot_index, ImageRgb& fr
   } else {
     const render::EyeLensMap* map = &lens_->map;
     p.image = [map](const cv::Vec3d& c) { return map->project(c); };
-    p.edge_steps = 8;
+    p.edge_steps = p.silhouette_steps = 8;
     // The lens image is remapped from a pinhole source: nothing beyond that source is drawn.
     const cv::Size src = map->source_size();
     p.tan_x = 0.5 * src.width / map->focal_px();
     p.tan_y = 0.5 * src.height / map->focal_px();
   }
-  std::vector<Solid> solids = scene_solids(scenario_, snap);
+  // One scene per snapshot for all the eyes that look at it.
+  if (!have_cache_ || !same_scene(cached_, snap)) {
+    solids_ = scene_solids(scenario_, snap);
+    cached_ = snap;
+    have_cache_ = true;
+  }
   // The eye's own body is behind the lens plane: it hides nothing.
-  solids.erase(std::remove_if(solids.begin(), solids.end(),
-                              [&](const Solid& s) { return s.robot == robot_index; }),
-               solids.end());
+  std::vector<Solid>& solids = solids_;
+  Solid* own = nullptr;
+  for (Solid& s : solids)
+    if (s.robot == robot_index) own = &s;
+  Solid parked;
+  if (own) std::swap(parked, *own);  // an empty solid hides nothing
+  const unsigned markers = (1u << static_cast<unsigned>(FaceClass::kMarkerA)) |
+                           (1u << static_cast<unsigned>(FaceClass::kMarkerB));
+  const std::vector<Region> regions = visible_regions(solids, p, markers);
+  if (own) std::swap(parked, *own);
   std::array<Moments, 2> m;
   std::array<cv::Rect2d, 2> box;
   std::array<bool, 2> any{};
-  for (const Region& r : visible_regions(solids, p)) {
+  for (const Region& r : regions) {
     const int k = r.face->cls == FaceClass::kMarkerA   ? 0
                   : r.face->cls == FaceClass::kMarkerB ? 1
                                                        : -1;

@@ -156,7 +156,7 @@ Polygon image_of(const std::vector<cv::Vec3d>& cam_pts, const Projector& cam) {
 Polygon silhouette_in_front(const Solid& solid, const cv::Vec3d& n, double d,
                             const Projector& cam) {
   std::vector<cv::Vec3d> world;  // points of the clipped solid's edges
-  const int steps = std::max(1, cam.edge_steps);
+  const int steps = std::max(1, cam.silhouette_steps);
   auto cam_z = [&](const cv::Vec3d& p) { return (cam.R * p + cam.t)[2]; };
   for (const auto& e : solid.edges) {
     cv::Vec3d a = solid.corners[static_cast<std::size_t>(e[0])];
@@ -185,7 +185,29 @@ Polygon silhouette_in_front(const Solid& solid, const cv::Vec3d& n, double d,
 
 }  // namespace
 
-std::vector<Region> visible_regions(const std::vector<Solid>& solids, const Projector& cam) {
+namespace {
+
+/// False when `other` cannot lie between the camera and the face (spheres around both: the
+/// other's must meet the cone from the camera over the face's, and not lie beyond it).
+bool may_hide(const Solid& other, const cv::Vec3d& face_centre, double face_radius,
+              const cv::Vec3d& eye) {
+  const cv::Vec3d axis = face_centre - eye;
+  const double length = cv::norm(axis);
+  if (length < 1e-9) return true;
+  const cv::Vec3d d = axis / length;
+  const cv::Vec3d rel = other.centre - eye;
+  const double t = rel.dot(d);
+  if (t < -other.radius || t - other.radius > length + face_radius) return false;
+  const double across = cv::norm(rel - t * d);
+  const double cone =
+      face_radius * std::max(t + other.radius, 0.0) / std::max(length - face_radius, 1e-6);
+  return across <= other.radius + cone + 1e-6;
+}
+
+}  // namespace
+
+std::vector<Region> visible_regions(const std::vector<Solid>& solids, const Projector& cam,
+                                    unsigned classes) {
   std::vector<Region> out;
   const Polygon frame = {{-0.5, -0.5},
                          {cam.size.width - 0.5, -0.5},
@@ -193,6 +215,7 @@ std::vector<Region> visible_regions(const std::vector<Solid>& solids, const Proj
                          {-0.5, cam.size.height - 0.5}};
   for (std::size_t s = 0; s < solids.size(); ++s) {
     for (const Face& f : solids[s].faces) {
+      if (!(classes & (1u << static_cast<unsigned>(f.cls)))) continue;
       if (f.vertices.size() < 3 || f.normal.dot(cam.centre - f.vertices[0]) <= 1e-9) continue;
       std::vector<cv::Vec3d> cam_pts;
       for (const cv::Vec3d& v : f.vertices) cam_pts.push_back(cam.R * v + cam.t);
@@ -206,9 +229,14 @@ std::vector<Region> visible_regions(const std::vector<Solid>& solids, const Proj
       if (r.visible.m00 <= 0) continue;
       const cv::Rect2d box = bounds(r.image);
       const double d = f.normal.dot(f.vertices[0]);
+      cv::Vec3d fc(0, 0, 0);
+      for (const cv::Vec3d& v : f.vertices) fc += v;
+      fc *= 1.0 / static_cast<double>(f.vertices.size());
+      double fr = 0;
+      for (const cv::Vec3d& v : f.vertices) fr = std::max(fr, cv::norm(v - fc));
       std::vector<Polygon> hulls;
       for (std::size_t o = 0; o < solids.size(); ++o) {
-        if (o == s) continue;
+        if (o == s || !may_hide(solids[o], fc, fr, cam.centre)) continue;
         Polygon hull = silhouette_in_front(solids[o], f.normal, d, cam);
         if (hull.size() < 3 || !overlap(box, bounds(hull))) continue;
         Polygon part = clip_convex(r.image, hull);

@@ -38,6 +38,8 @@ struct Projector {
   std::function<cv::Point2d(const cv::Vec3d&)> image;
   /// Pieces each projected edge is cut into, so a lens's curved image of it is followed.
   int edge_steps = 1;
+  /// The same for the hiding solids' silhouettes (their hull is convex anyway).
+  int silhouette_steps = 1;
   /// If > 0: only rays with |x/z| ≤ tan_x and |y/z| ≤ tan_y are drawn (the pinhole a wide lens
   /// is remapped from sees no further).
   double tan_x = 0, tan_y = 0;
@@ -54,6 +56,8 @@ struct Region {
 
 /// Every coloured face of `solids` that faces the camera and lands in its frame, with
 /// occlusion: a solid hides a face where the part of it in front of the face's plane covers it.
-std::vector<Region> visible_regions(const std::vector<Solid>& solids, const Projector& cam);
+/// `classes`: bit k set = faces of FaceClass k are wanted.
+std::vector<Region> visible_regions(const std::vector<Solid>& solids, const Projector& cam,
+                                    unsigned classes = ~0u);
 
 }  // namespace coop::sim::projected

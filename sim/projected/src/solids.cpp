@@ -122,6 +122,16 @@ std::vector<Solid> scene_solids(const Scenario& sc, const WorldSnapshot& snap, i
     s.faces.push_back(std::move(disc));
     out.push_back(std::move(s));
   }
+  for (Solid& s : out) {
+    cv::Vec3d lo = s.corners[0], hi = s.corners[0];
+    for (const cv::Vec3d& c : s.corners)
+      for (int k = 0; k < 3; ++k) {
+        lo[k] = std::min(lo[k], c[k]);
+        hi[k] = std::max(hi[k], c[k]);
+      }
+    s.centre = 0.5 * (lo + hi);
+    s.radius = 0.5 * cv::norm(hi - lo);
+  }
   return out;
 }
 

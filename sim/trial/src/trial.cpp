@@ -60,7 +60,8 @@ TrialOutput run_trial(const sim::Scenario& scenario, const TrialOptions& opt) {
   std::unique_ptr<sim::projected::ProjectedObserver> projected;
   if (projected_observer)
     projected = std::make_unique<sim::projected::ProjectedObserver>(
-        sc, camera, marker_size_map(sc, camera), derive_seed(seed, kRender));
+        sc, camera, [&sc, &camera] { return marker_size_map(sc, camera); },
+        derive_seed(seed, kRender));
   else
     detector.set_marker_sizes(marker_size_map(sc, camera));
   std::unique_ptr<sim::projected::ProjectedEye> eye_geometry;
@@ -131,9 +132,12 @@ TrialOutput run_trial(const sim::Scenario& scenario, const TrialOptions& opt) {
   std::uint64_t hash = 0;
   StopCheck stop;
   double last_progress_s = 0.0;
+  ObserverPoints latest;  // the last frame's points, for the stop check
+  // Physics is timed as the loop's remainder: two clock reads per step cost more than a step.
+  const auto loop_start = std::chrono::steady_clock::now();
+  std::uint64_t step = world.snapshot().step;
 
-  for (;;) {
-    const std::uint64_t step = world.snapshot().step;
+  for (;; ++step) {
     const double now = world.time_s();
     if (frames.due(step)) {
       const sim::WorldSnapshot snap = world.snapshot();
@@ -154,7 +158,8 @@ TrialOutput run_trial(const sim::Scenario& scenario, const TrialOptions& opt) {
       }
       out.times.detect_s += seconds_since(t0);
       have_frame = true;
-      const ObserverPoints pts = last.points();
+      latest = last.points();
+      const ObserverPoints& pts = latest;
       board.publish(pts);
       if (network) network->publisher().publish(pts);
       frames_seen.add(now, pts);
@@ -178,14 +183,10 @@ TrialOutput run_trial(const sim::Scenario& scenario, const TrialOptions& opt) {
         controllers[i].tick(now, robots[i]->robot());
       out.times.control_s += seconds_since(t0) - (out.times.eye_render_s - eyes_before);
     }
-    const auto t_phys = std::chrono::steady_clock::now();
     world.step();
     ++out.physics_steps;
 
-    const sim::WorldSnapshot snap = world.snapshot();
-    const ObserverPoints latest = have_frame ? last.points() : ObserverPoints{};
-    stop = check_stop(sc, snap, have_frame ? &latest : nullptr);
-    out.times.physics_s += seconds_since(t_phys);
+    stop = check_stop(sc, world.snapshot(), have_frame ? &latest : nullptr);
     if (stop.stop) break;
     if (world.time_s() >= sc.experiment.time_limit_s) {
       stop.reason = "time limit";
@@ -195,6 +196,12 @@ TrialOutput run_trial(const sim::Scenario& scenario, const TrialOptions& opt) {
       last_progress_s = world.time_s();
       opt.progress(last_progress_s);
     }
+  }
+
+  {
+    const LoopTimes& t = out.times;
+    out.times.physics_s =
+        seconds_since(loop_start) - t.overhead_render_s - t.detect_s - t.eye_render_s - t.control_s;
   }
 
   // The final instant, so paths and metrics end where the trial ended.

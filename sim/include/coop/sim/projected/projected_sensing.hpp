@@ -5,12 +5,15 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <random>
+#include <vector>
 
 #include "coop/observer/detector.hpp"
 #include "coop/observer/marker_size.hpp"
 #include "coop/platform/types.hpp"
+#include "coop/sim/projected/solids.hpp"
 #include "coop/sim/render/camera_model.hpp"
 #include "coop/sim/scenario.hpp"
 #include "coop/sim/world.hpp"
@@ -26,8 +29,10 @@ namespace coop::sim::projected {
 /// stands in for the sensor noise.
 class ProjectedObserver {
  public:
+  /// `sizes` builds the marker size map; called once, the first time two markers merge (it
+  /// costs about as much as a trial's every other frame).
   ProjectedObserver(const Scenario& scenario, const render::CameraModel& camera,
-                    observer::MarkerSizeMap sizes, std::uint64_t noise_seed,
+                    std::function<observer::MarkerSizeMap()> sizes, std::uint64_t noise_seed,
                     observer::DetectorOptions options = {});
   observer::Detections detect(const WorldSnapshot& snapshot, std::uint32_t seq, double stamp_s);
   /// The same without the noise and without touching the labels' or the noise's state: the
@@ -40,7 +45,9 @@ class ProjectedObserver {
 
   const Scenario& scenario_;
   render::CameraModel camera_;
+  std::function<observer::MarkerSizeMap()> build_sizes_;
   observer::MarkerSizeMap sizes_;
+  bool have_sizes_ = false;
   observer::DetectorOptions options_;
   observer::MarkerLabels labels_;
   std::mt19937_64 rng_;
@@ -61,6 +68,10 @@ class ProjectedEye {
   struct Lens;
   const Scenario& scenario_;
   std::unique_ptr<Lens> lens_;
+  // The scene of the last snapshot read (every eye of one tick looks at the same one).
+  mutable std::vector<Solid> solids_;
+  mutable WorldSnapshot cached_;  ///< the snapshot solids_ is of
+  mutable bool have_cache_ = false;
 };
 
 }  // namespace coop::sim::projected

@@ -32,6 +32,8 @@ struct Solid {
   std::vector<std::array<int, 2>> edges;  ///< corner index pairs, for clipping at a plane
   std::vector<Face> faces;                ///< coloured faces only
   int robot = -1;                         ///< a robot's body: its snapshot index
+  cv::Vec3d centre;                       ///< a sphere around the corners (culling)
+  double radius = 0;
 };
 
 /// Every solid of the snapshot: the box (with its patches), each marker cube, the goal, each

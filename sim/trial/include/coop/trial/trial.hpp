@@ -48,7 +48,7 @@ struct LoopTimes {
   double detect_s = 0;           ///< Observer pipeline
   double eye_render_s = 0;       ///< robot eyes
   double control_s = 0;          ///< controller ticks, excluding their eye renders
-  double physics_s = 0;          ///< world steps and stop checks
+  double physics_s = 0;          ///< the rest of the loop: world steps, stop checks, bookkeeping
 };
 
 struct TrialOutput {
