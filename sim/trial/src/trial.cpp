@@ -142,15 +142,18 @@ TrialOutput run_trial(const sim::Scenario& scenario, const TrialOptions& opt) {
     if (frames.due(step)) {
       const sim::WorldSnapshot snap = world.snapshot();
       auto t0 = std::chrono::steady_clock::now();
+      // A whole frame only when a video or time-lapse frame is due.
+      const bool want_frame =
+          media && (opt.video || (timelapse && now + 1e-9 >= next_timelapse_s));
       if (projected) {
-        if (media) renderer->render_overhead(snap, frame);
+        if (want_frame) renderer->render_overhead(snap, frame);
         out.times.overhead_render_s += seconds_since(t0);
         t0 = std::chrono::steady_clock::now();
         last = projected->detect(snap, ++seq, now);
       } else {
         // Noise only where the detector reads (the same pixels as a whole noisy frame there).
         const sim::render::LazyOverheadFrame& lazy = renderer->render_overhead_lazy(snap);
-        if (media) lazy.whole(frame);
+        if (want_frame) lazy.whole(frame);
         out.times.overhead_render_s += seconds_since(t0);
         t0 = std::chrono::steady_clock::now();
         LazySource source(lazy);
