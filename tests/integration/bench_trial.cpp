@@ -1,7 +1,7 @@
 // An Exp A trial with everything in the loop: real-time factor on one core and peak memory, in
 // pixel mode (1920×1080 Observer frames through the real pipeline, both robot eyes rendered) and
 // in projected mode (no frame drawn). Each configuration runs in its own child process, so its
-// peak memory is its own; OpenCV runs on one thread (the one-core claim).
+// peak memory is its own; OpenCV and llvmpipe run on the trial's thread (the one-core claim).
 #include <benchmark/benchmark.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -56,6 +56,7 @@ ChildResult run_in_child(const std::vector<coop::sim::Override>& overrides, int 
   if (pid == 0) {
     close(fds[0]);
     cv::setNumThreads(1);
+    setenv("LP_NUM_THREADS", "0", 1);  // llvmpipe rasterises on the calling thread (one core)
     ChildResult r;
     try {
       const coop::sim::Scenario sc = coop::sim::load_scenario("scenarios/exp_a.yaml", overrides);

@@ -218,16 +218,17 @@ void SensorNoise::apply_region(const cv::Mat& src, const cv::Rect& window, const
 
 void SensorNoise::apply_half(const cv::Mat& src, const cv::Rect& window, cv::Mat& dst) const {
   dst.create(cvRound(src.rows * 0.5), cvRound(src.cols * 0.5), CV_8UC3);
+  // The whole source row through the vector add, then every second pixel of it: faster than
+  // the add on the picked pixels one byte at a time.
+  std::vector<std::uint8_t> row(static_cast<std::size_t>(src.cols) * 3);
   for (int y = 0; y < dst.rows; ++y) {
-    const std::uint8_t* s = src.ptr<std::uint8_t>(2 * y);
-    const std::uint8_t* p = plus_.ptr<std::uint8_t>(window.y + 2 * y) + 3 * window.x;
-    const std::uint8_t* m = minus_.ptr<std::uint8_t>(window.y + 2 * y) + 3 * window.x;
+    add_row(src.ptr<std::uint8_t>(2 * y), window.y + 2 * y, 3 * window.x, src.cols * 3, row.data());
     std::uint8_t* d = dst.ptr<std::uint8_t>(y);
-    for (int x = 0; x < dst.cols; ++x, d += 3) {
-      const int i = 6 * x;
-      for (int c = 0; c < 3; ++c)
-        d[c] =
-            static_cast<std::uint8_t>(std::max(0, std::min(255, s[i + c] + p[i + c]) - m[i + c]));
+    const std::uint8_t* r = row.data();
+    for (int x = 0; x < dst.cols; ++x, d += 3, r += 6) {
+      d[0] = r[0];
+      d[1] = r[1];
+      d[2] = r[2];
     }
   }
 }
