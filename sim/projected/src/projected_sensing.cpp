@@ -23,13 +23,19 @@ cv::Point2d distort_project(const cv::Vec3d& c, const cv::Matx33d& K, const doub
   return {K(0, 0) * xd + K(0, 2), K(1, 1) * yd + K(1, 2)};
 }
 
-Projector overhead_projector(const render::CameraModel& cam, const double* k) {
+/// A camera's pose, near plane and frame size; the lens is the caller's.
+Projector posed(const render::CameraModel& cam, double near_m, cv::Size size) {
   Projector p;
   p.R = cam.R;
   p.t = cam.tvec;
   p.centre = {cam.position.x, cam.position.y, cam.position.z};
-  p.near_m = cam.near_m;
-  p.size = cv::Size(cam.width_px, cam.height_px);
+  p.near_m = near_m;
+  p.size = size;
+  return p;
+}
+
+Projector overhead_projector(const render::CameraModel& cam, const double* k) {
+  Projector p = posed(cam, cam.near_m, cv::Size(cam.width_px, cam.height_px));
   const cv::Matx33d K = cam.K;
   p.image = [K, k](const cv::Vec3d& c) { return distort_project(c, K, k); };
   p.edge_steps = 2;
@@ -274,12 +280,7 @@ void ProjectedEye::read(const WorldSnapshot& snap, int robot_index, ImageRgb& fr
   scan.mean_value = 0.5;
   const render::CameraModel cam = render::eye_camera_model(
       eye, scenario_.robot_model, snap.robots.at(static_cast<std::size_t>(robot_index)).pose);
-  Projector p;
-  p.R = cam.R;
-  p.t = cam.tvec;
-  p.centre = {cam.position.x, cam.position.y, cam.position.z};
-  p.near_m = eye.near_m;
-  p.size = cv::Size(eye.width_px, eye.height_px);
+  Projector p = posed(cam, eye.near_m, cv::Size(eye.width_px, eye.height_px));
   if (lens_->map.pinhole()) {
     const cv::Matx33d K = cam.K;
     p.image = [K](const cv::Vec3d& c) {
