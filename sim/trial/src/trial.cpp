@@ -143,8 +143,7 @@ TrialOutput run_trial(const sim::Scenario& scenario, const TrialOptions& opt) {
       const sim::WorldSnapshot snap = world.snapshot();
       auto t0 = std::chrono::steady_clock::now();
       // A whole frame only when a video or time-lapse frame is due.
-      const bool want_frame =
-          media && (opt.video || (timelapse && now + 1e-9 >= next_timelapse_s));
+      const bool want_frame = media && (opt.video || (timelapse && now + 1e-9 >= next_timelapse_s));
       if (projected) {
         if (want_frame) renderer->render_overhead(snap, frame);
         out.times.overhead_render_s += seconds_since(t0);
