@@ -133,7 +133,7 @@ TrialOutput run_trial(const sim::Scenario& scenario, const TrialOptions& opt) {
   StopCheck stop;
   double last_progress_s = 0.0;
   ObserverPoints latest;  // the last frame's points, for the stop check
-  // Physics is timed as the loop's remainder: two clock reads per step cost more than a step.
+  // Physics is timed as the loop's remainder, without two clock reads in every step.
   const auto loop_start = std::chrono::steady_clock::now();
   std::uint64_t step = world.snapshot().step;
 
