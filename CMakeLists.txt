@@ -18,6 +18,7 @@ endif()
 
 list(APPEND CMAKE_MODULE_PATH ${PROJECT_SOURCE_DIR}/cmake)
 include(CoopOptions)
+include(CoopVersion)
 
 if(COOP_BUILD_TESTS)
   enable_testing()

@@ -1,5 +1,8 @@
 #!/usr/bin/env bash
 # Installs every Debian package coop-transport needs. Idempotent; run as root (or with sudo).
+# chromium opens the HTML report in its test (tools/report-test.sh); slurmctld, slurmd,
+# slurm-client and munge run a throwaway single-node Slurm for tools/slurm-test.sh (the packages'
+# own daemons are not used: the test starts private ones in a temporary folder).
 set -euo pipefail
 
 packages=(
@@ -13,6 +16,8 @@ packages=(
   g++-arm-linux-gnueabihf qemu-user-static
   openssh-server openssh-client
   opencv-doc
+  chromium
+  slurmctld slurmd slurm-client munge
 )
 
 # As root it installs directly; otherwise through sudo (a fresh container has root and no sudo).

@@ -1,6 +1,8 @@
-# coop: run one trial, run a batch over worker processes, summarise a results folder.
+# coop: run one trial, run a batch over worker processes or as a Slurm job array, sweep a grid,
+# summarise a results folder and write its HTML report.
 if(COOP_ROBOT_ONLY)
   return()
 endif()
-add_executable(coop main.cpp options.cpp run.cpp run_external.cpp batch.cpp summarize.cpp)
-target_link_libraries(coop PRIVATE coop::trial coop::scenario coop::options)
+add_executable(coop main.cpp options.cpp run.cpp run_external.cpp batch.cpp summarize.cpp
+                    campaign.cpp sweep.cpp slurm.cpp report.cpp)
+target_link_libraries(coop PRIVATE coop::trial coop::scenario coop::options coop::tool yaml-cpp)

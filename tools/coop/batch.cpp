@@ -1,6 +1,8 @@
 // `coop batch`: N trials per scenario over -j worker processes (posix_spawn of this executable
-// as `coop run --worker`). Each worker writes its own record file, so a crash loses nothing but
-// its own trial, which is then recorded as an error.
+// as `coop run --worker`). Each worker writes its own record file atomically, so a crash or a
+// kill loses nothing but its own trial. Re-running the same command resumes: trials whose
+// record matches the scenario hash, seed and version are skipped. SIGINT/SIGTERM (even when
+// inherited as ignored) stop the workers, keep what finished, summarise it and exit 130.
 #include <fcntl.h>
 #include <signal.h>
 #include <spawn.h>
@@ -15,8 +17,10 @@
 #include <map>
 #include <sstream>
 
+#include "campaign.hpp"
 #include "cli.hpp"
 #include "coop/trial/trial.hpp"
+#include "coop_tool.hpp"
 
 extern char** environ;
 
@@ -24,14 +28,6 @@ namespace coop::cli {
 namespace {
 
 namespace fs = std::filesystem;
-
-struct Job {
-  std::string scenario_path;
-  std::string label;
-  sim::Scenario scenario;  // loaded once up front: bad files fail before anything runs
-  int trial = 0;
-  std::uint64_t base_seed = 0;
-};
 
 std::string clock_text(double s) {
   if (!(s >= 0) || s > 1e7) return "--:--";
@@ -44,16 +40,20 @@ std::string clock_text(double s) {
   return buf;
 }
 
+double now_s() {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
+}
+
 // Progress on stderr: a redrawn bar on a terminal, one line per finished trial otherwise.
 class Progress {
  public:
   Progress(int total, bool bar)
-      : total_(total), bar_(bar && isatty(STDERR_FILENO)), start_(now()) {}
+      : total_(total), bar_(bar && isatty(STDERR_FILENO)), start_(now_s()) {}
   void finished(const Job& job, const trial::TrialRecord& r) {
     ++done_;
     if (r.outcome == trial::Outcome::kSuccess) ++ok_;
     if (r.outcome == trial::Outcome::kError) ++errors_;
-    const double elapsed = now() - start_;
+    const double elapsed = now_s() - start_;
     const double eta = done_ ? elapsed / done_ * (total_ - done_) : -1;
     if (bar_) {
       const int width = 30, filled = total_ ? width * done_ / total_ : width;
@@ -72,16 +72,131 @@ class Progress {
     }
     std::fflush(stderr);
   }
+  void interrupted() {
+    if (bar_) std::fputc('\n', stderr);
+  }
 
  private:
-  static double now() {
-    return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch())
-        .count();
-  }
   int total_, done_ = 0, ok_ = 0, errors_ = 0;
   bool bar_;
   double start_;
 };
+
+// The worker's process: its own process group (a terminal's Ctrl-C reaches only the batch,
+// which stops the workers itself), default signal actions and an empty signal mask (the batch
+// blocks SIGINT/SIGTERM/SIGCHLD and may have inherited SIGINT as ignored).
+pid_t spawn(const std::vector<std::string>& args, const std::string& log_path) {
+  std::vector<char*> argv;
+  for (const std::string& s : args) argv.push_back(const_cast<char*>(s.c_str()));
+  argv.push_back(nullptr);
+  posix_spawn_file_actions_t actions;
+  posix_spawn_file_actions_init(&actions);
+  // The worker's stdout and stderr go to its log; stdin from /dev/null.
+  posix_spawn_file_actions_addopen(&actions, STDIN_FILENO, "/dev/null", O_RDONLY, 0);
+  posix_spawn_file_actions_addopen(&actions, STDOUT_FILENO, log_path.c_str(),
+                                   O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  posix_spawn_file_actions_adddup2(&actions, STDOUT_FILENO, STDERR_FILENO);
+  posix_spawnattr_t attr;
+  posix_spawnattr_init(&attr);
+  sigset_t none, defaults;
+  sigemptyset(&none);
+  sigemptyset(&defaults);
+  for (int s : {SIGINT, SIGTERM, SIGCHLD, SIGHUP}) sigaddset(&defaults, s);
+  posix_spawnattr_setsigmask(&attr, &none);
+  posix_spawnattr_setsigdefault(&attr, &defaults);
+  posix_spawnattr_setpgroup(&attr, 0);
+  posix_spawnattr_setflags(&attr,
+                           POSIX_SPAWN_SETSIGMASK | POSIX_SPAWN_SETSIGDEF | POSIX_SPAWN_SETPGROUP);
+  pid_t pid = -1;
+  const int rc = posix_spawn(&pid, argv[0], &actions, &attr, argv.data(), environ);
+  posix_spawn_file_actions_destroy(&actions);
+  posix_spawnattr_destroy(&attr);
+  if (rc != 0) throw std::runtime_error(std::string("cannot start a worker: ") + std::strerror(rc));
+  return pid;
+}
+
+std::string last_line(const std::string& path) {
+  std::ifstream in(path);
+  std::string line, last;
+  while (std::getline(in, line))
+    if (!line.empty()) last = line;
+  return last;
+}
+
+std::optional<trial::TrialRecord> read_record(const std::string& path) {
+  if (!fs::exists(path)) return std::nullopt;
+  try {
+    const auto recs = trial::read_records_jsonl(path);
+    if (!recs.empty()) return recs.front();
+  } catch (const std::exception&) {
+    // An unreadable record is treated as none.
+  }
+  return std::nullopt;
+}
+
+// The worker's record; if it left none (crash, kill), an error record written in its place —
+// unless the batch was stopping it: then the trial is simply not done (a resume runs it).
+std::optional<trial::TrialRecord> collect(const Job& job, const std::string& out_dir,
+                                          int wait_status, bool stopping) {
+  const std::string stem = trial::trial_stem(out_dir, job.label, job.trial);
+  if (auto r = read_record(stem + ".json")) return r;
+  const bool interrupted = (WIFSIGNALED(wait_status) && (WTERMSIG(wait_status) == SIGTERM ||
+                                                         WTERMSIG(wait_status) == SIGKILL)) ||
+                           (WIFEXITED(wait_status) && WEXITSTATUS(wait_status) == 130);
+  if (stopping && interrupted) return std::nullopt;
+  std::ostringstream why;
+  if (WIFSIGNALED(wait_status))
+    why << "worker killed by signal " << WTERMSIG(wait_status) << " ("
+        << strsignal(WTERMSIG(wait_status)) << ")";
+  else
+    why << "worker exited with status " << WEXITSTATUS(wait_status) << " and no record";
+  const std::string tail = last_line(stem + ".log");
+  if (!tail.empty()) why << ": " << tail;
+  trial::TrialOutput out;
+  out.record.scenario = job.label;
+  out.record.scenario_file = job.scenario.source_file;
+  out.record.trial = job.trial;
+  out.record.seed = trial::trial_seed(job.base_seed, job.trial);
+  out.record.outcome = trial::Outcome::kError;
+  out.record.stop_reason = why.str();
+  out.record.scenario_hash = job.hash;
+  out.record.version = COOP_VERSION;
+  trial::save_trial(out, stem);
+  return out.record;
+}
+
+// Blocks the signals the batch waits for, and makes sure they are delivered: a handler replaces
+// an inherited SIG_IGN (a background job of a script ignores SIGINT).
+class StopSignals {
+ public:
+  StopSignals() {
+    sigemptyset(&set_);
+    for (int s : {SIGINT, SIGTERM, SIGCHLD, SIGHUP}) sigaddset(&set_, s);
+    struct sigaction sa {};
+    sa.sa_handler = [](int) {};
+    sigemptyset(&sa.sa_mask);
+    for (int s : {SIGINT, SIGTERM, SIGCHLD, SIGHUP}) sigaction(s, &sa, &old_[s]);
+    sigprocmask(SIG_BLOCK, &set_, &old_mask_);
+  }
+  ~StopSignals() {
+    sigprocmask(SIG_SETMASK, &old_mask_, nullptr);
+    for (int s : {SIGINT, SIGTERM, SIGHUP}) sigaction(s, &old_[s], nullptr);
+  }
+  /// The next signal (0 after `timeout_s` without one).
+  int wait(double timeout_s) {
+    timespec ts{
+        static_cast<time_t>(timeout_s),
+        static_cast<long>((timeout_s - static_cast<double>(static_cast<time_t>(timeout_s))) * 1e9)};
+    const int s = sigtimedwait(&set_, nullptr, &ts);
+    return s < 0 ? 0 : s;
+  }
+
+ private:
+  sigset_t set_, old_mask_;
+  struct sigaction old_[32]{};
+};
+
+}  // namespace
 
 std::vector<std::string> worker_args(const std::string& exe, const Job& job,
                                      const BatchOptions& o) {
@@ -100,125 +215,152 @@ std::vector<std::string> worker_args(const std::string& exe, const Job& job,
   return a;
 }
 
-pid_t spawn(const std::vector<std::string>& args, const std::string& log_path) {
-  std::vector<char*> argv;
-  for (const std::string& s : args) argv.push_back(const_cast<char*>(s.c_str()));
-  argv.push_back(nullptr);
-  posix_spawn_file_actions_t actions;
-  posix_spawn_file_actions_init(&actions);
-  // The worker's stdout and stderr go to its log; stdin from /dev/null.
-  posix_spawn_file_actions_addopen(&actions, STDIN_FILENO, "/dev/null", O_RDONLY, 0);
-  posix_spawn_file_actions_addopen(&actions, STDOUT_FILENO, log_path.c_str(),
-                                   O_WRONLY | O_CREAT | O_TRUNC, 0644);
-  posix_spawn_file_actions_adddup2(&actions, STDOUT_FILENO, STDERR_FILENO);
-  pid_t pid = -1;
-  const int rc = posix_spawn(&pid, argv[0], &actions, nullptr, argv.data(), environ);
-  posix_spawn_file_actions_destroy(&actions);
-  if (rc != 0) throw std::runtime_error(std::string("cannot start a worker: ") + std::strerror(rc));
-  return pid;
-}
-
-std::string last_line(const std::string& path) {
-  std::ifstream in(path);
-  std::string line, last;
-  while (std::getline(in, line))
-    if (!line.empty()) last = line;
-  return last;
-}
-
-// The worker's record; if it left none (crash, kill), an error record written in its place.
-trial::TrialRecord collect(const Job& job, const BatchOptions& o, int wait_status) {
-  const std::string stem = trial::trial_stem(o.common.out_dir, job.label, job.trial);
-  const std::string record_path = stem + ".json";
-  if (fs::exists(record_path)) {
-    try {
-      const auto recs = trial::read_records_jsonl(record_path);
-      if (!recs.empty()) return recs.front();
-    } catch (const std::exception&) {
-      // Fall through: an unreadable record is replaced by an error record.
-    }
-  }
-  std::ostringstream why;
-  if (WIFSIGNALED(wait_status))
-    why << "worker killed by signal " << WTERMSIG(wait_status) << " ("
-        << strsignal(WTERMSIG(wait_status)) << ")";
-  else
-    why << "worker exited with status " << WEXITSTATUS(wait_status) << " and no record";
-  const std::string tail = last_line(stem + ".log");
-  if (!tail.empty()) why << ": " << tail;
-  trial::TrialOutput out;
-  out.record.scenario = job.label;
-  out.record.scenario_file = job.scenario.source_file;
-  out.record.trial = job.trial;
-  out.record.seed = trial::trial_seed(job.base_seed, job.trial);
-  out.record.outcome = trial::Outcome::kError;
-  out.record.stop_reason = why.str();
-  trial::save_trial(out, stem);
-  return out.record;
-}
-
-}  // namespace
-
-int summarize_dir(const std::string& dir, const std::vector<std::string>& order);
-
-int cmd_batch(const BatchOptions& o, const std::string& exe) {
+BatchPlan plan_batch(const BatchOptions& o) {
   // Load every scenario first: a bad file or override stops the batch before it starts.
-  std::vector<Job> jobs;
-  std::vector<std::string> labels;
+  BatchPlan plan;
   std::vector<sim::Scenario> loaded;
   for (const std::string& path : o.common.scenarios) {
     loaded.push_back(load(path, o.common.overrides));
     const std::string label = trial::scenario_label(loaded.back());
-    for (const std::string& l : labels)
+    for (const std::string& l : plan.labels)
       if (l == label) throw UsageError("batch: two scenarios are both named '" + label + "'");
-    labels.push_back(label);
+    plan.labels.push_back(label);
   }
   for (const sim::Scenario& sc : loaded)
     check_trial_seeds(o.common.seed.value_or(sc.experiment.seed),
                       o.trials.value_or(sc.experiment.trials) - 1, sc.source_file);
+  plan.manifest.version = COOP_VERSION;
+  plan.manifest.command = shell_command(g_command_line);
+  std::string refusals;
   for (std::size_t i = 0; i < loaded.size(); ++i) {
     const sim::Scenario& sc = loaded[i];
-    // A fresh start for this scenario's trials in the folder.
-    const fs::path dir = fs::path(trial::trial_stem(o.common.out_dir, labels[i], 0)).parent_path();
-    fs::remove_all(dir);
-    fs::create_directories(dir);
+    const std::string& label = plan.labels[i];
+    const std::uint64_t base = o.common.seed.value_or(sc.experiment.seed);
     const int n = o.trials.value_or(sc.experiment.trials);
-    for (int k = 0; k < n; ++k)
-      jobs.push_back(
-          Job{o.common.scenarios[i], labels[i], sc, k, o.common.seed.value_or(sc.experiment.seed)});
+    const std::string hash = scenario_hash(o.common.scenarios[i], o.common.override_texts);
+    plan.manifest.scenarios.push_back(
+        ManifestScenario{label, o.common.scenarios[i], hash, base, n, o.common.override_texts});
+    std::map<int, trial::TrialRecord> old = scan_records(o.common.out_dir, label);
+    int stale = 0;
+    std::string example;
+    for (const auto& [k, r] : old) {
+      if (r.scenario_hash == hash && r.version == COOP_VERSION &&
+          r.seed == trial::trial_seed(base, k))
+        continue;
+      if (++stale == 1)
+        example = "trial " + std::to_string(k) + " has scenario hash '" + r.scenario_hash +
+                  "', version '" + r.version + "', seed " + std::to_string(r.seed) +
+                  "; this run: '" + hash + "', '" + COOP_VERSION + "', " +
+                  std::to_string(trial::trial_seed(base, k));
+    }
+    if (stale && o.fresh) {
+      const fs::path dir = fs::path(o.common.out_dir) / "trials" / trial::safe_file_name(label);
+      std::fprintf(stderr, "coop: --fresh: removing %zu earlier records of %s in %s\n", old.size(),
+                   label.c_str(), dir.string().c_str());
+      fs::remove_all(dir);
+      old.clear();
+    } else if (stale && !o.force) {
+      refusals += "\n  " + label + ": " + std::to_string(stale) + " of " +
+                  std::to_string(old.size()) + " records were made differently (" + example + ")";
+      continue;
+    }
+    int skipped = 0, rerun_errors = 0;
+    for (int k = 0; k < n; ++k) {
+      const auto it = old.find(k);
+      if (it != old.end() && it->second.outcome != trial::Outcome::kError) {
+        ++skipped;
+        continue;
+      }
+      if (it != old.end()) ++rerun_errors;
+      plan.jobs.push_back(Job{o.common.scenarios[i], label, sc, k, base, hash});
+    }
+    if (skipped || rerun_errors)
+      std::fprintf(
+          stderr,
+          "coop: %s: resuming in %s: %d of %d trials already done (skipped)%s%s, %d to run\n",
+          label.c_str(), o.common.out_dir.c_str(), skipped, n,
+          rerun_errors ? ", errored trials run again: " : "",
+          rerun_errors ? std::to_string(rerun_errors).c_str() : "", n - skipped);
   }
-  fs::create_directories(fs::path(o.common.out_dir) / "plots");
+  if (!refusals.empty())
+    throw InputError("batch: " + o.common.out_dir +
+                     " holds trials of a different scenario, version or seed; refusing to mix "
+                     "them:" +
+                     refusals +
+                     "\nUse another --out, --fresh (delete those records and start again) or "
+                     "--force (keep them and run only the missing trials).");
+  return plan;
+}
 
-  Progress progress(static_cast<int>(jobs.size()), o.progress_bar);
+int run_local(const BatchPlan& plan, const BatchOptions& o, const std::string& exe) {
+  fs::create_directories(fs::path(o.common.out_dir) / "plots");
+  StopSignals signals;
+  Progress progress(static_cast<int>(plan.jobs.size()), o.progress_bar);
   std::map<pid_t, std::size_t> running;
   std::size_t next = 0;
-  int errors = 0;
-  while (next < jobs.size() || !running.empty()) {
-    while (next < jobs.size() && static_cast<int>(running.size()) < o.jobs) {
-      const Job& job = jobs[next];
-      const std::string log = trial::trial_stem(o.common.out_dir, job.label, job.trial) + ".log";
-      running[spawn(worker_args(exe, job, o), log)] = next++;
+  int errors = 0, stop_signal = 0;
+  double stop_time = 0;
+  bool killed = false;
+  while ((next < plan.jobs.size() && !stop_signal) || !running.empty()) {
+    while (!stop_signal && next < plan.jobs.size() && static_cast<int>(running.size()) < o.jobs) {
+      const Job& job = plan.jobs[next];
+      const std::string stem = trial::trial_stem(o.common.out_dir, job.label, job.trial);
+      fs::create_directories(fs::path(stem).parent_path());
+      running[spawn(worker_args(exe, job, o), stem + ".log")] = next++;
+    }
+    const int sig = signals.wait(1.0);
+    if ((sig == SIGINT || sig == SIGTERM || sig == SIGHUP) && !stop_signal) {
+      stop_signal = sig;
+      stop_time = now_s();
+      progress.interrupted();
+      std::fprintf(stderr,
+                   "coop: %s: stopping %zu running worker(s); finished records are kept, run the "
+                   "same command again to resume\n",
+                   strsignal(sig), running.size());
+      for (const auto& [pid, index] : running) kill(pid, SIGTERM);
+    } else if (stop_signal && !killed &&
+               (sig == SIGINT || sig == SIGTERM || now_s() - stop_time > 10)) {
+      killed = true;  // a second signal, or workers that ignore SIGTERM
+      for (const auto& [pid, index] : running) kill(pid, SIGKILL);
     }
     int status = 0;
-    const pid_t pid = waitpid(-1, &status, 0);
-    if (pid < 0) {
-      if (errno == EINTR) continue;
-      throw std::runtime_error(std::string("waitpid: ") + std::strerror(errno));
+    pid_t pid;
+    while ((pid = waitpid(-1, &status, WNOHANG)) > 0) {
+      const auto it = running.find(pid);
+      if (it == running.end()) continue;
+      const Job& job = plan.jobs[it->second];
+      running.erase(it);
+      const auto r = collect(job, o.common.out_dir, status, stop_signal != 0);
+      if (!r) continue;
+      if (r->outcome == trial::Outcome::kError) ++errors;
+      progress.finished(job, *r);
     }
-    const auto it = running.find(pid);
-    if (it == running.end()) continue;
-    const Job& job = jobs[it->second];
-    running.erase(it);
-    const trial::TrialRecord r = collect(job, o, status);
-    if (r.outcome == trial::Outcome::kError) ++errors;
-    progress.finished(job, r);
   }
-  const int rc = summarize_dir(o.common.out_dir, labels);
   if (errors)
     std::fprintf(stderr,
                  "coop: %d trial(s) ended in an error; see the .log files under %s/trials\n",
                  errors, o.common.out_dir.c_str());
-  return rc;
+  return stop_signal;
+}
+
+int cmd_batch(const BatchOptions& o, const std::string& exe) {
+  const BatchPlan plan = plan_batch(o);
+  if (!o.slurm.dry_run) write_manifest(o.common.out_dir, plan.manifest);
+  if (o.slurm.enabled) return submit_slurm({{o, plan}}, o.slurm, exe, o.common.out_dir);
+  const int stop_signal = run_local(plan, o, exe);
+  FolderStatus status;
+  if (!scan_any_records(o.common.out_dir)) {
+    std::fprintf(stderr, "coop: no trial finished; nothing to summarise in %s\n",
+                 o.common.out_dir.c_str());
+  } else {
+    status = summarize_dir(o.common.out_dir, plan.labels);
+  }
+  if (stop_signal) {
+    std::fprintf(stderr, "coop: interrupted (%s); %d of %d trials of this batch are missing\n",
+                 strsignal(stop_signal), status.missing, status.expected);
+    return tool::kExitInterrupted;
+  }
+  return status.exit_code();
 }
 
 }  // namespace coop::cli

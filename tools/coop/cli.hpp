@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "campaign.hpp"
 #include "coop/sim/scenario_loader.hpp"
 #include "coop/trial/record.hpp"
 
@@ -14,6 +15,13 @@ namespace coop::cli {
 
 /// A usage error: bad or unknown option. Printed with the usage line, exit code 2.
 class UsageError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+/// Bad input that is not a command-line mistake (a folder that is not a results folder, a resume
+/// refused): exit code 2, printed without the usage text.
+class InputError : public std::runtime_error {
  public:
   using std::runtime_error::runtime_error;
 };
@@ -44,23 +52,100 @@ struct RunOptions {
   std::vector<std::string> faults;  ///< --fault KIND:START_S:DURATION_S, as given
 };
 
+/// `--slurm`: submit the trials as a job array instead of running them here.
+struct SlurmOptions {
+  bool enabled = false;
+  std::string partition;  ///< --partition P (default: the cluster's)
+  std::string time;       ///< --time T per array task, as sbatch takes it
+  bool dry_run = false;   ///< print the scripts, submit nothing
+  int chunk = 1;          ///< trials per array task
+};
+
 struct BatchOptions {
   CommonOptions common;
   std::optional<int> trials;  ///< per scenario; default: each scenario's experiment.trials
   int jobs = 1;
   int timelapse_trials = 3;  ///< first trials of each scenario that also write a time-lapse
   bool progress_bar = true;  ///< on a terminal
+  bool force = false;        ///< resume over records of another scenario hash, version or seed
+  bool fresh = false;        ///< delete such records and start those scenarios again
+  SlurmOptions slurm;
 };
+
+/// `coop sweep`: one batch per point of the grid's cross product (and per seed set).
+struct SweepOptions {
+  BatchOptions batch;  ///< common.scenarios holds the one scenario
+  /// One axis per --grid: its keys (several for a linked axis, `k1,k2=a:b,c:d`) and values.
+  struct Axis {
+    std::vector<std::string> keys;
+    std::vector<std::vector<std::string>> values;  ///< per point, one value per key
+  };
+  std::vector<Axis> axes;
+  std::vector<std::uint64_t> seeds;  ///< --seeds S1,S2 (default: the scenario's seed)
+};
+
+/// One trial to run.
+struct Job {
+  std::string scenario_path;
+  std::string label;
+  sim::Scenario scenario;  // loaded once up front: bad files fail before anything runs
+  int trial = 0;
+  std::uint64_t base_seed = 0;
+  std::string hash;
+};
+
+/// Local time as YYYYmmdd-HHMMSS, for default results folders that never overwrite another.
+std::string timestamp();
 
 RunOptions parse_run(const std::vector<std::string>& args);
 BatchOptions parse_batch(const std::vector<std::string>& args);
+SweepOptions parse_sweep(const std::vector<std::string>& args);
 
 int cmd_run(const RunOptions& options);
 /// `coop run --robots-external`.
 int cmd_run_external(const RunOptions& options);
 int cmd_batch(const BatchOptions& options, const std::string& self_exe);
-/// Re-makes records.jsonl/.csv, summary.md/.csv and the plots from DIR's per-trial files.
+int cmd_sweep(const SweepOptions& options, const std::string& self_exe);
+/// Re-makes records.jsonl/.csv, summary.md/.csv, the plots and report.html from DIR's
+/// per-trial files (a sweep folder: every point, then sweep.csv and its plots).
 int cmd_summarize(const std::string& dir);
+/// A sweep folder: each point's summary, sweep.csv, the sweep plots and report.html.
+int summarize_sweep(const std::string& dir);
+/// `coop report DIR`: report.html only.
+int cmd_report(const std::string& dir);
+
+/// What a batch will do: the scenarios (labels in order), the trials still to run, the manifest.
+struct BatchPlan {
+  std::vector<std::string> labels;
+  std::vector<Job> jobs;
+  BatchManifest manifest;
+};
+/// Loads and checks every scenario and matches the folder's records (resume); throws UsageError
+/// when records of another scenario, version or seed are in the way (no --force / --fresh).
+BatchPlan plan_batch(const BatchOptions& options);
+/// Runs the plan's trials over worker processes; returns the stop signal (0: ran to the end).
+int run_local(const BatchPlan& plan, const BatchOptions& options, const std::string& self_exe);
+/// The `coop run --worker` command line of one trial.
+std::vector<std::string> worker_args(const std::string& exe, const Job& job,
+                                     const BatchOptions& options);
+
+/// A results folder's state against its manifest, and the exit code it means.
+struct FolderStatus {
+  int expected = 0, successes = 0, timeouts = 0, errors = 0, missing = 0;
+  int exit_code() const;
+};
+/// Whether DIR/trials holds any record.
+bool scan_any_records(const std::string& dir);
+/// Scenarios in `order` first (as given to batch), the others alphabetically; trials by index.
+FolderStatus summarize_dir(const std::string& dir, const std::vector<std::string>& order);
+/// Writes DIR/report.html from the files summarize_dir wrote; returns its path.
+std::string write_report(const std::string& dir);
+
+/// Submits batches (one options set and plan each, all sharing `slurm`) as Slurm job arrays
+/// with one merge job (`coop summarize merge_dir`) after them.
+int submit_slurm(const std::vector<std::pair<BatchOptions, BatchPlan>>& batches,
+                 const SlurmOptions& slurm, const std::string& self_exe,
+                 const std::string& merge_dir);
 
 /// Writes an error record for a trial that could not run (a batch never loses a trial).
 void save_error_record(const sim::Scenario& scenario, const RunOptions& options,

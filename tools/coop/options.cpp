@@ -1,6 +1,7 @@
 #include <cerrno>
 #include <cmath>
 #include <cstdlib>
+#include <ctime>
 #include <limits>
 
 #include "cli.hpp"
@@ -114,8 +115,61 @@ RunOptions parse_run(const std::vector<std::string>& args) {
     throw UsageError("run: --robot-exe, --robot-wrapper and --fault need --robots-external");
   }
   if (o.common.scenarios.size() != 1) throw UsageError("run: expected exactly one scenario file");
-  if (o.common.out_dir.empty()) o.common.out_dir = "results/run";
+  if (o.common.out_dir.empty()) o.common.out_dir = "results/run-" + timestamp();
   return o;
+}
+
+namespace {
+
+// The options of `batch` that `sweep` shares; false if `a` is none of them.
+bool batch_option(const std::string& a, Args& it, BatchOptions& o) {
+  if (a == "--trials")
+    o.trials = parse_int(a, it.value(a), 1);
+  else if (a == "-j" || a == "--jobs")
+    o.jobs = parse_int(a, it.value(a), 1);
+  else if (a.size() > 2 && a.rfind("-j", 0) == 0 && a[2] != '-')
+    o.jobs = parse_int("-j", a.substr(2), 1);
+  else if (a == "--timelapse-trials")
+    o.timelapse_trials = parse_int(a, it.value(a), 0);
+  else if (a == "--no-progress")
+    o.progress_bar = false;
+  else if (a == "--force")
+    o.force = true;
+  else if (a == "--fresh")
+    o.fresh = true;
+  else if (a == "--slurm")
+    o.slurm.enabled = true;
+  else if (a == "--partition")
+    o.slurm.partition = it.value(a);
+  else if (a == "--time")
+    o.slurm.time = it.value(a);
+  else if (a == "--dry-run")
+    o.slurm.dry_run = true;
+  else if (a == "--chunk")
+    o.slurm.chunk = parse_int(a, it.value(a), 1);
+  else
+    return it.common(a, o.common);
+  return true;
+}
+
+void check_batch(const std::string& cmd, BatchOptions& o) {
+  if (o.force && o.fresh) throw UsageError(cmd + ": give --force or --fresh, not both");
+  const bool slurm_only =
+      !o.slurm.partition.empty() || !o.slurm.time.empty() || o.slurm.dry_run || o.slurm.chunk != 1;
+  if (slurm_only && !o.slurm.enabled)
+    throw UsageError(cmd + ": --partition, --time, --dry-run and --chunk need --slurm");
+  if (o.common.out_dir.empty()) o.common.out_dir = "results/" + cmd + "-" + timestamp();
+}
+
+}  // namespace
+
+std::string timestamp() {
+  const std::time_t t = std::time(nullptr);
+  std::tm tm{};
+  localtime_r(&t, &tm);
+  char buf[32];
+  std::strftime(buf, sizeof buf, "%Y%m%d-%H%M%S", &tm);
+  return buf;
 }
 
 BatchOptions parse_batch(const std::vector<std::string>& args) {
@@ -123,21 +177,69 @@ BatchOptions parse_batch(const std::vector<std::string>& args) {
   Args it(args);
   while (!it.done()) {
     const std::string a = it.next();
-    if (a == "--trials")
-      o.trials = parse_int(a, it.value(a), 1);
-    else if (a == "-j" || a == "--jobs")
-      o.jobs = parse_int(a, it.value(a), 1);
-    else if (a.size() > 2 && a.rfind("-j", 0) == 0 && a[2] != '-')
-      o.jobs = parse_int("-j", a.substr(2), 1);
-    else if (a == "--timelapse-trials")
-      o.timelapse_trials = parse_int(a, it.value(a), 0);
-    else if (a == "--no-progress")
-      o.progress_bar = false;
-    else if (!it.common(a, o.common))
-      throw UsageError("batch: unknown option '" + a + "'");
+    if (!batch_option(a, it, o)) throw UsageError("batch: unknown option '" + a + "'");
   }
   if (o.common.scenarios.empty()) throw UsageError("batch: expected one or more scenario files");
-  if (o.common.out_dir.empty()) o.common.out_dir = "results";
+  check_batch("batch", o);
+  return o;
+}
+
+namespace {
+
+std::vector<std::string> split(const std::string& text, char sep) {
+  std::vector<std::string> out(1);
+  for (char c : text) {
+    if (c == sep)
+      out.emplace_back();
+    else
+      out.back() += c;
+  }
+  return out;
+}
+
+// "key=v1,v2" or, for keys that move together, "k1,k2=a1:a2,b1:b2".
+SweepOptions::Axis parse_grid(const std::string& text) {
+  const std::size_t eq = text.find('=');
+  if (eq == std::string::npos || eq == 0 || eq + 1 == text.size())
+    throw UsageError("--grid: expected key=v1,v2,... (or k1,k2=a1:a2,b1:b2), got '" + text + "'");
+  SweepOptions::Axis axis;
+  axis.keys = split(text.substr(0, eq), ',');
+  for (const std::string& point : split(text.substr(eq + 1), ',')) {
+    std::vector<std::string> values =
+        axis.keys.size() == 1 ? std::vector<std::string>{point} : split(point, ':');
+    if (values.size() != axis.keys.size())
+      throw UsageError("--grid: '" + point + "' needs " + std::to_string(axis.keys.size()) +
+                       " values separated by ':' (one per key) in '" + text + "'");
+    for (const std::string& v : values)
+      if (v.empty()) throw UsageError("--grid: an empty value in '" + text + "'");
+    axis.values.push_back(values);
+  }
+  for (const std::string& k : axis.keys)
+    if (k.empty()) throw UsageError("--grid: an empty key in '" + text + "'");
+  return axis;
+}
+
+}  // namespace
+
+SweepOptions parse_sweep(const std::vector<std::string>& args) {
+  SweepOptions o;
+  Args it(args);
+  while (!it.done()) {
+    const std::string a = it.next();
+    if (a == "--grid") {
+      o.axes.push_back(parse_grid(it.value(a)));
+    } else if (a == "--seeds") {
+      for (const std::string& s : split(it.value(a), ',')) o.seeds.push_back(parse_u64(a, s));
+    } else if (!batch_option(a, it, o.batch)) {
+      throw UsageError("sweep: unknown option '" + a + "'");
+    }
+  }
+  if (o.batch.common.scenarios.size() != 1)
+    throw UsageError("sweep: expected exactly one scenario file");
+  if (o.axes.empty()) throw UsageError("sweep: expected at least one --grid key=v1,v2,...");
+  if (o.batch.common.seed && !o.seeds.empty()) throw UsageError("sweep: give --seed or --seeds");
+  if (o.batch.common.seed) o.seeds.push_back(*o.batch.common.seed);
+  check_batch("sweep", o.batch);
   return o;
 }
 

@@ -1,12 +1,17 @@
 // `coop run`: one trial, its files, and a short report.
+#include <signal.h>
+#include <unistd.h>
+
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
 
+#include "campaign.hpp"
 #include "cli.hpp"
 #include "coop/trial/trial.hpp"
+#include "coop_tool.hpp"
 
 namespace coop::cli {
 namespace {
@@ -16,6 +21,20 @@ std::string fmt(double v, const char* unit, int decimals = 2) {
   char buf[64];
   std::snprintf(buf, sizeof buf, "%.*f%s", decimals, v, unit);
   return buf;
+}
+
+// SIGINT/SIGTERM end a trial at once with 130: its record is written atomically last, so the
+// folder holds the whole record or none (a resumed batch runs the trial again).
+extern "C" void exit_interrupted(int) {
+  _exit(tool::kExitInterrupted);
+}
+
+void stop_on_signals() {
+  struct sigaction sa {};
+  sa.sa_handler = exit_interrupted;
+  sigemptyset(&sa.sa_mask);
+  sigaction(SIGINT, &sa, nullptr);
+  sigaction(SIGTERM, &sa, nullptr);
 }
 
 }  // namespace
@@ -29,6 +48,8 @@ void save_error_record(const sim::Scenario& sc, const RunOptions& o, const std::
   out.record.seed = trial::trial_seed(o.common.seed.value_or(sc.experiment.seed), o.trial);
   out.record.outcome = trial::Outcome::kError;
   out.record.stop_reason = what;
+  out.record.scenario_hash = scenario_hash(o.common.scenarios.front(), o.common.override_texts);
+  out.record.version = COOP_VERSION;
   trial::save_trial(out, trial::trial_stem(o.common.out_dir, out.record.scenario, o.trial));
 }
 
@@ -47,7 +68,11 @@ int cmd_run(const RunOptions& o) {
   if (const char* k = std::getenv("COOP_WORKER_ABORT_TRIAL");
       o.worker && k && std::atoi(k) == o.trial)
     std::abort();
+  stop_on_signals();
   const std::string label = trial::scenario_label(sc);
+  const std::string stem = trial::trial_stem(o.common.out_dir, label, o.trial);
+  if (!o.worker && std::filesystem::exists(stem + ".json"))
+    std::fprintf(stderr, "coop: replacing the earlier record %s.json\n", stem.c_str());
   trial::TrialOptions topt;
   topt.trial = o.trial;
   topt.base_seed = o.common.seed;
@@ -68,9 +93,11 @@ int cmd_run(const RunOptions& o) {
     save_error_record(sc, o, e.what());
     throw;
   }
-  const std::vector<std::string> files =
-      trial::save_trial(out, trial::trial_stem(o.common.out_dir, label, o.trial));
-  if (o.quiet) return 0;
+  out.record.scenario_hash = scenario_hash(o.common.scenarios.front(), o.common.override_texts);
+  out.record.version = COOP_VERSION;
+  const std::vector<std::string> files = trial::save_trial(out, stem);
+  const int rc = out.record.outcome == trial::Outcome::kSuccess ? tool::kExitOk : tool::kExitFailed;
+  if (o.quiet) return rc;
   const trial::TrialRecord& r = out.record;
   std::printf(
       "%s trial %d (seed %llu): %s — %s after %.1f s simulated (%.2f s wall, %.0f× real time)\n",
@@ -94,7 +121,7 @@ int cmd_run(const RunOptions& o) {
       static_cast<unsigned long long>(out.physics_steps));
   for (const std::string& f : files) std::printf("  wrote %s\n", f.c_str());
   for (const std::string& f : out.media_files) std::printf("  wrote %s\n", f.c_str());
-  return 0;
+  return rc;
 }
 
 }  // namespace coop::cli

@@ -8,8 +8,10 @@
 #include <filesystem>
 #include <fstream>
 
+#include "campaign.hpp"
 #include "cli.hpp"
 #include "coop/trial/realtime_trial.hpp"
+#include "coop_tool.hpp"
 
 namespace coop::cli {
 namespace {
@@ -138,6 +140,9 @@ int cmd_run_external(const RunOptions& o) {
     throw;
   }
   out.realtime.scheduling = scheduling;
+  out.trial.record.scenario_hash =
+      scenario_hash(o.common.scenarios.front(), o.common.override_texts);
+  out.trial.record.version = COOP_VERSION;
   std::vector<std::string> files = trial::save_trial(out.trial, stem);
   // Beside the robot files and logs: a trial_*.json in the trial folder would be read as a record.
   const std::string rt_path = ro.work_dir + "/realtime.json";
@@ -152,10 +157,10 @@ int cmd_run_external(const RunOptions& o) {
     for (const std::string& f : files) std::printf("  wrote %s\n", f.c_str());
     std::printf("  robot files and logs in %s\n", ro.work_dir.c_str());
   }
-  if (out.realtime.interrupted) return 130;
+  if (out.realtime.interrupted) return tool::kExitInterrupted;
   if (out.trial.record.outcome == trial::Outcome::kError || !out.realtime.clean_shutdown())
-    return 1;
-  return 0;
+    return tool::kExitInternal;
+  return out.trial.record.outcome == trial::Outcome::kSuccess ? tool::kExitOk : tool::kExitFailed;
 }
 
 }  // namespace coop::cli

@@ -1,24 +1,27 @@
 // `coop summarize`: gathers a results folder's per-trial records and traces into the merged
-// records, the summary tables and the plots.
+// records, the summary tables, the plots and report.html, and says which trials are missing or
+// ended in an error.
 #include <algorithm>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <set>
+#include <sstream>
 
+#include "campaign.hpp"
 #include "cli.hpp"
 #include "coop/trial/plots.hpp"
 #include "coop/trial/summary.hpp"
 #include "coop/trial/trial.hpp"
+#include "coop_tool.hpp"
 
 namespace coop::cli {
 
 namespace fs = std::filesystem;
 
-// Scenarios in `order` first (as given to batch), the others alphabetically; trials by index.
-int summarize_dir(const std::string& dir, const std::vector<std::string>& order) {
-  const fs::path trials_dir = fs::path(dir) / "trials";
-  if (!fs::is_directory(trials_dir))
-    throw std::runtime_error(dir + ": no trials/ folder (not a results folder?)");
+namespace {
+
+std::vector<trial::PlotTrial> read_trials(const fs::path& trials_dir) {
   std::vector<trial::PlotTrial> trials;
   for (const fs::directory_entry& scen : fs::directory_iterator(trials_dir)) {
     if (!scen.is_directory()) continue;
@@ -34,7 +37,68 @@ int summarize_dir(const std::string& dir, const std::vector<std::string>& order)
       }
     }
   }
-  if (trials.empty()) throw std::runtime_error(dir + ": no trial records under trials/");
+  return trials;
+}
+
+// Trials the manifest expects that have no record, and trials that ended in an error, as a
+// Markdown section ("" when there are none); counts go into `status`.
+std::string missing_and_errors(const std::string& dir, const std::vector<trial::TrialRecord>& recs,
+                               FolderStatus& status) {
+  std::map<std::string, int> expected;  // label → trials
+  if (const auto m = read_manifest(dir))
+    for (const ManifestScenario& s : m->scenarios) expected[s.label] = s.trials;
+  std::map<std::string, std::set<int>> have;
+  for (const trial::TrialRecord& r : recs) {
+    have[r.scenario].insert(r.trial);
+    // Without a manifest (a folder of `coop run`s), gaps below the highest index are missing.
+    if (!expected.count(r.scenario) || expected[r.scenario] == 0) expected[r.scenario] = 0;
+  }
+  for (auto& [label, n] : expected)
+    if (n == 0 && !have[label].empty()) n = *have[label].rbegin() + 1;
+  std::ostringstream o;
+  for (const auto& [label, n] : expected) {
+    std::string list;
+    int missing = 0;
+    for (int k = 0; k < n; ++k)
+      if (!have[label].count(k)) list += (missing++ ? ", " : "") + std::to_string(k);
+    status.expected += std::max(n, static_cast<int>(have[label].size()));
+    status.missing += missing;
+    if (missing)
+      o << "- **" << label << "**: " << missing << " of " << n
+        << " trials missing (no record): " << list << "\n";
+  }
+  for (const trial::TrialRecord& r : recs)
+    if (r.outcome == trial::Outcome::kError)
+      o << "- **" << r.scenario << "** trial " << r.trial << " (seed " << r.seed
+        << "): error: " << r.stop_reason << "\n";
+  const std::string text = o.str();
+  return text.empty() ? "" : "\n## Missing and errored trials\n\n" + text;
+}
+
+}  // namespace
+
+int FolderStatus::exit_code() const {
+  if (errors) return tool::kExitInternal;
+  if (timeouts || missing || successes < expected) return tool::kExitFailed;
+  return tool::kExitOk;
+}
+
+bool scan_any_records(const std::string& dir) {
+  const fs::path trials_dir = fs::path(dir) / "trials";
+  if (!fs::is_directory(trials_dir)) return false;
+  for (const fs::directory_entry& scen : fs::directory_iterator(trials_dir))
+    if (scen.is_directory())
+      for (const fs::directory_entry& f : fs::directory_iterator(scen.path()))
+        if (f.path().extension() == ".json") return true;
+  return false;
+}
+
+FolderStatus summarize_dir(const std::string& dir, const std::vector<std::string>& order) {
+  const fs::path trials_dir = fs::path(dir) / "trials";
+  if (!fs::is_directory(trials_dir))
+    throw InputError(dir + ": no trials/ folder (not a results folder?)");
+  std::vector<trial::PlotTrial> trials = read_trials(trials_dir);
+  if (trials.empty()) throw InputError(dir + ": no trial records under trials/");
   auto rank = [&](const std::string& label) {
     const auto it = std::find(order.begin(), order.end(), label);
     return it == order.end() ? order.size() : static_cast<std::size_t>(it - order.begin());
@@ -49,17 +113,24 @@ int summarize_dir(const std::string& dir, const std::vector<std::string>& order)
   std::vector<trial::TrialRecord> records;
   for (const trial::PlotTrial& t : trials) records.push_back(t.record);
   {
-    std::ofstream jsonl(fs::path(dir) / "records.jsonl"), csv(fs::path(dir) / "records.csv");
-    csv << trial::records_csv_header() << '\n';
+    std::string jsonl, csv = trial::records_csv_header() + '\n';
     for (const trial::TrialRecord& r : records) {
-      jsonl << trial::record_to_json(r) << '\n';
-      csv << trial::record_to_csv(r) << '\n';
+      jsonl += trial::record_to_json(r) + '\n';
+      csv += trial::record_to_csv(r) + '\n';
     }
-    if (!jsonl || !csv)
-      throw std::runtime_error(dir + ": cannot write records.jsonl / records.csv");
+    trial::write_file_atomic((fs::path(dir) / "records.jsonl").string(), jsonl);
+    trial::write_file_atomic((fs::path(dir) / "records.csv").string(), csv);
+  }
+  FolderStatus status;
+  for (const trial::TrialRecord& r : records) {
+    status.successes += r.outcome == trial::Outcome::kSuccess;
+    status.timeouts += r.outcome == trial::Outcome::kTimeout;
+    status.errors += r.outcome == trial::Outcome::kError;
   }
   const std::vector<trial::ScenarioSummary> sums = trial::summarise(records);
   std::string md = trial::summary_markdown(sums, "Experiment results");
+  const std::string problems = missing_and_errors(dir, records, status);
+  md += problems;
   const std::vector<std::string> plots =
       trial::write_plots(trials, (fs::path(dir) / "plots").string());
   md += "\n## Plots\n\n";
@@ -72,22 +143,28 @@ int summarize_dir(const std::string& dir, const std::vector<std::string>& order)
     const std::string rel = fs::relative(p, dir).string();
     md += "- [" + rel + "](" + rel + ")\n";
   }
-  {
-    std::ofstream f(fs::path(dir) / "summary.md");
-    f << md;
-    std::ofstream c(fs::path(dir) / "summary.csv");
-    c << trial::summary_csv(sums);
-    if (!f || !c) throw std::runtime_error(dir + ": cannot write summary.md / summary.csv");
-  }
+  trial::write_file_atomic((fs::path(dir) / "summary.md").string(), md);
+  trial::write_file_atomic((fs::path(dir) / "summary.csv").string(), trial::summary_csv(sums));
+  const std::string report = write_report(dir);
   std::printf("%s", md.substr(0, md.find("\n## Ground truth")).c_str());
+  if (!problems.empty()) std::printf("%s", problems.c_str());
   std::printf(
-      "\nwrote %s/summary.md, summary.csv, records.jsonl, records.csv and %zu plots in %s/plots\n",
-      dir.c_str(), plots.size(), dir.c_str());
-  return 0;
+      "\nwrote %s/summary.md, summary.csv, records.jsonl, records.csv, %zu plots in %s/plots and "
+      "%s\n",
+      dir.c_str(), plots.size(), dir.c_str(), report.c_str());
+  return status;
 }
 
 int cmd_summarize(const std::string& dir) {
-  return summarize_dir(dir, {});
+  if (fs::exists(fs::path(dir) / "sweep.json")) return summarize_sweep(dir);
+  return summarize_dir(dir, {}).exit_code();
+}
+
+int cmd_report(const std::string& dir) {
+  if (!fs::is_directory(fs::path(dir) / "trials") && !fs::exists(fs::path(dir) / "sweep.json"))
+    throw InputError(dir + ": not a results folder (no trials/ and no sweep.json)");
+  std::printf("wrote %s\n", write_report(dir).c_str());
+  return tool::kExitOk;
 }
 
 }  // namespace coop::cli

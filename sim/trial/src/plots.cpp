@@ -56,8 +56,10 @@ class Axes {
   }
 
   /// `x_ticks` empty: nice ticks; `min_y_step`: e.g. 1 for counts.
+  /// `tick_texts`, when given, label the x ticks instead of their values.
   void draw_frame(const std::string& title, const std::string& x_label, const std::string& y_label,
-                  bool grid, std::vector<double> x_ticks = {}, double min_y_step = 0.0) {
+                  bool grid, std::vector<double> x_ticks = {}, double min_y_step = 0.0,
+                  const std::vector<std::string>& tick_texts = {}) {
     double sx = nice_step(x1_ - x0_, 6);
     const double sy = std::max(min_y_step, nice_step(y1_ - y0_, 6));
     if (x_ticks.empty()) {
@@ -66,11 +68,12 @@ class Axes {
     } else if (x_ticks.size() >= 2) {
       sx = nice_step(x_ticks[1] - x_ticks[0], 1) / 10.0;  // enough decimals for the given ticks
     }
-    for (double x : x_ticks) {
-      const cv::Point p = map(x, y0_);
-      if (grid) cv::line(img_, p, map(x, y1_), kGrey, 1);
+    for (std::size_t i = 0; i < x_ticks.size(); ++i) {
+      const cv::Point p = map(x_ticks[i], y0_);
+      if (grid) cv::line(img_, p, map(x_ticks[i], y1_), kGrey, 1);
       cv::line(img_, p, p + cv::Point(0, 6), kBlack, 1);
-      centred_text(img_, tick_label(x, sx), p + cv::Point(0, 20), 0.45);
+      centred_text(img_, i < tick_texts.size() ? tick_texts[i] : tick_label(x_ticks[i], sx),
+                   p + cv::Point(0, 20), 0.45);
     }
     for (double y = std::ceil(y0_ / sy - 1e-9) * sy; y <= y1_ + sy * 1e-6; y += sy) {
       const cv::Point p = map(x0_, y);
@@ -105,6 +108,8 @@ class Axes {
   double x0_, x1_, y0_, y1_;
 };
 
+}  // namespace
+
 cv::Scalar trial_colour(std::size_t i, std::size_t n) {
   // Hues spread over the wheel, darkened so thin lines read on white.
   cv::Mat hsv(1, 1, CV_8UC3,
@@ -114,6 +119,8 @@ cv::Scalar trial_colour(std::size_t i, std::size_t n) {
   const cv::Vec3b c = bgr.at<cv::Vec3b>(0, 0);
   return cv::Scalar(c[0], c[1], c[2]);
 }
+
+namespace {
 
 void draw_rect(cv::Mat& img, const Axes& ax, const sim::Pose2& pose, double sx, double sy,
                cv::Scalar colour, bool fill) {
@@ -237,6 +244,64 @@ cv::Mat plot_histogram(const std::vector<double>& values, int bins, const std::s
   char note[64];
   std::snprintf(note, sizeof note, "%zu trials, %d bins", v.size(), bins);
   cv::putText(img, note, cv::Point(left + w - 150, top + 18), kFont, 0.45, kBlack, 1, cv::LINE_AA);
+  return img;
+}
+
+cv::Mat plot_sweep(const std::vector<std::string>& points, const std::vector<SweepSeries>& series,
+                   const std::string& title, const std::string& x_label,
+                   const std::string& y_label) {
+  if (points.empty()) throw std::invalid_argument("plot_sweep: no points");
+  double lo = kNaN, hi = kNaN;
+  for (const SweepSeries& s : series)
+    for (std::size_t i = 0; i < s.mean.size(); ++i) {
+      const double sd = i < s.sd.size() && std::isfinite(s.sd[i]) ? s.sd[i] : 0.0;
+      if (!std::isfinite(s.mean[i])) continue;
+      lo = std::isnan(lo) ? s.mean[i] - sd : std::min(lo, s.mean[i] - sd);
+      hi = std::isnan(hi) ? s.mean[i] + sd : std::max(hi, s.mean[i] + sd);
+    }
+  if (std::isnan(lo)) lo = 0.0, hi = 1.0;
+  if (hi - lo < 1e-9) lo -= 0.5, hi += 0.5;
+  const double pad = 0.12 * (hi - lo);
+  const int left = 95, top = 50, w = 640, h = 380;
+  cv::Mat img(top + h + 90, left + w + 30, CV_8UC3, kWhite);
+  const double n = static_cast<double>(points.size());
+  Axes ax(img, cv::Rect(left, top, w, h), -0.5, n - 0.5, lo - pad, hi + 2 * pad);
+  std::vector<double> ticks;
+  for (std::size_t i = 0; i < points.size(); ++i) ticks.push_back(static_cast<double>(i));
+  ax.draw_frame(title, x_label, y_label, true, ticks, 0.0, points);
+  for (std::size_t k = 0; k < series.size(); ++k) {
+    const SweepSeries& s = series[k];
+    const cv::Scalar colour = trial_colour(k, series.size());
+    // Series side by side around each point, so their bars do not hide each other.
+    const double dx =
+        series.size() > 1
+            ? 0.25 * (static_cast<double>(k) / static_cast<double>(series.size() - 1) - 0.5)
+            : 0.0;
+    std::vector<cv::Point> line;
+    for (std::size_t i = 0; i < s.mean.size() && i < points.size(); ++i) {
+      if (!std::isfinite(s.mean[i])) continue;
+      const double x = static_cast<double>(i) + dx;
+      const cv::Point c = ax.map(x, s.mean[i]);
+      line.push_back(c);
+      if (i < s.sd.size() && std::isfinite(s.sd[i])) {
+        const cv::Point a = ax.map(x, s.mean[i] - s.sd[i]), b = ax.map(x, s.mean[i] + s.sd[i]);
+        cv::line(img, a, b, colour, 2, cv::LINE_AA);
+        cv::line(img, a - cv::Point(5, 0), a + cv::Point(5, 0), colour, 2, cv::LINE_AA);
+        cv::line(img, b - cv::Point(5, 0), b + cv::Point(5, 0), colour, 2, cv::LINE_AA);
+      }
+      cv::circle(img, c, 5, colour, cv::FILLED, cv::LINE_AA);
+      if (i < s.success_rate.size() && std::isfinite(s.success_rate[i])) {
+        char rate[32];
+        std::snprintf(rate, sizeof rate, "%.0f%%", 100.0 * s.success_rate[i]);
+        cv::putText(img, rate, c + cv::Point(8, -8), kFont, 0.42, colour, 1, cv::LINE_AA);
+      }
+    }
+    if (line.size() >= 2) cv::polylines(img, line, false, colour, 1, cv::LINE_AA);
+    cv::putText(img, s.name, cv::Point(left + 10 + 170 * static_cast<int>(k), top + h + 80), kFont,
+                0.45, colour, 1, cv::LINE_AA);
+  }
+  cv::putText(img, "mean +- SD over successful trials; % = success rate", cv::Point(left, top - 5),
+              kFont, 0.4, kBlack, 1, cv::LINE_AA);
   return img;
 }
 

@@ -1,9 +1,14 @@
 #include "coop/trial/record.hpp"
 
+#include <fcntl.h>
+#include <unistd.h>
 #include <yaml-cpp/yaml.h>
 
+#include <cerrno>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
+#include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <stdexcept>
@@ -180,7 +185,9 @@ std::string record_to_json(const TrialRecord& r) {
     << ",\"placement_attempts\":" << r.placement_attempts
     << ",\"start_box\":" << pose_json(r.start_box) << ",\"start_goal\":" << pose_json(r.start_goal)
     << ",\"arena_size\":" << vec_json(r.arena_size) << ",\"box_size\":" << vec_json(r.box_size)
-    << ",\"goal_size\":" << vec_json(r.goal_size) << '}';
+    << ",\"goal_size\":" << vec_json(r.goal_size)
+    << ",\"scenario_hash\":" << json_string(r.scenario_hash)
+    << ",\"version\":" << json_string(r.version) << '}';
   return o.str();
 }
 
@@ -219,6 +226,8 @@ TrialRecord record_from_json(const std::string& line, const std::string& where) 
     r.arena_size = vec_from(n["arena_size"]);
     r.box_size = vec_from(n["box_size"]);
     r.goal_size = vec_from(n["goal_size"]);
+    r.scenario_hash = n["scenario_hash"].as<std::string>("");
+    r.version = n["version"].as<std::string>("");
   } catch (const std::exception& e) {
     throw std::runtime_error(where + ": bad trial record: " + e.what());
   }
@@ -250,7 +259,7 @@ std::string records_csv_header() {
   return h +
          ",transitions_total,observer_frames,observer_valid_fraction,markers_valid_fraction,"
          "longest_markers_invalid_s,box_moved_m,box_turned_deg,placement_attempts,box_x,box_y,"
-         "box_theta,goal_x,goal_y";
+         "box_theta,goal_x,goal_y,scenario_hash,version";
 }
 
 std::string record_to_csv(const TrialRecord& r) {
@@ -269,7 +278,8 @@ std::string record_to_csv(const TrialRecord& r) {
     << csv_num(r.longest_markers_invalid_s) << ',' << csv_num(r.box_moved_m) << ','
     << csv_num(r.box_turned_deg) << ',' << r.placement_attempts << ',' << csv_num(r.start_box.x)
     << ',' << csv_num(r.start_box.y) << ',' << csv_num(r.start_box.theta) << ','
-    << csv_num(r.start_goal.x) << ',' << csv_num(r.start_goal.y);
+    << csv_num(r.start_goal.x) << ',' << csv_num(r.start_goal.y) << ','
+    << csv_field(r.scenario_hash) << ',' << csv_field(r.version);
   return o.str();
 }
 
@@ -349,6 +359,48 @@ void write_transitions_csv(const std::vector<RobotTransition>& transitions,
     out << t.robot_id << ',' << csv_num(t.transition.time_s) << ','
         << coop::to_string(t.transition.from) << ',' << coop::to_string(t.transition.to) << ','
         << csv_field(t.transition.stimulus) << '\n';
+}
+
+std::string json_quote(const std::string& text) {
+  return json_string(text);
+}
+
+void fsync_file(const std::string& path) {
+  const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
+  if (fd < 0) throw std::runtime_error(path + ": cannot open: " + std::strerror(errno));
+  const int rc = ::fsync(fd);
+  ::close(fd);
+  if (rc != 0) throw std::runtime_error(path + ": fsync failed: " + std::strerror(errno));
+}
+
+void write_file_atomic(const std::string& path, const std::string& text) {
+  const std::string tmp = path + ".tmp";
+  auto fail = [&](const std::string& what) {
+    const std::string why = std::strerror(errno);
+    throw std::runtime_error(what + ": " + why);
+  };
+  const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+  if (fd < 0) fail(tmp + ": cannot write");
+  std::size_t done = 0;
+  while (done < text.size()) {
+    const ssize_t n = ::write(fd, text.data() + done, text.size() - done);
+    if (n < 0 && errno == EINTR) continue;
+    if (n <= 0) {
+      ::close(fd);
+      fail(tmp + ": write failed");
+    }
+    done += static_cast<std::size_t>(n);
+  }
+  if (::fsync(fd) != 0 || ::close(fd) != 0) fail(tmp + ": fsync failed");
+  if (std::rename(tmp.c_str(), path.c_str()) != 0) fail(path + ": rename failed");
+  // The rename itself is durable only once the folder is synced.
+  std::string dir = std::filesystem::path(path).parent_path().string();
+  if (dir.empty()) dir = ".";
+  const int dfd = ::open(dir.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
+  if (dfd >= 0) {
+    ::fsync(dfd);
+    ::close(dfd);
+  }
 }
 
 std::string safe_file_name(const std::string& text) {

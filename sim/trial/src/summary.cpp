@@ -95,7 +95,53 @@ std::string mean_sd(const Stat& st, double scale, int decimals) {
   return fmt(st.mean * scale, decimals) + " ± " + fmt(st.sd * scale, decimals);
 }
 
+const ThesisTable kTableI{
+    "Table I", {167.14, 0.9595, 15.74, 105.69, 154.14}, {67.41, 0.0554, 12.35, 101.19, 157.84}};
+const ThesisTable kTableII{
+    "Table II", {141.57, 0.9646, 32.68, 174.47, 369.96}, {48.00, 0.0216, 7.58, 43.72, 151.65}};
+
+// Simulated beside published: the thesis's mean and SD, and whether the simulated mean lies
+// within one thesis SD (✓/✗).
+void thesis_section(std::ostringstream& o, const std::vector<ScenarioSummary>& sums) {
+  bool any = false;
+  for (const ScenarioSummary& s : sums) {
+    const ThesisTable* t = thesis_table(s.scenario);
+    if (!t) continue;
+    if (!any) {
+      o << "\n## Against the thesis\n\nThe thesis's published tables beside the simulated "
+           "figures above; ✓ when the simulated mean is within one thesis SD.\n\n| |";
+      for (const Column& c : kColumns) o << ' ' << c.header << " |";
+      o << "\n|---|";
+      for (std::size_t i = 0; i < std::size(kColumns); ++i) o << "---|";
+      o << '\n';
+      any = true;
+    }
+    o << "| " << s.scenario << " thesis " << t->name << " mean |";
+    for (const Column& c : kColumns) o << ' ' << fmt(t->mean.*(c.field), c.decimals) << " |";
+    o << "\n| " << s.scenario << " thesis " << t->name << " SD |";
+    for (const Column& c : kColumns) o << ' ' << fmt(t->sd.*(c.field), c.decimals) << " |";
+    o << "\n| " << s.scenario << " simulated mean |";
+    for (const Column& c : kColumns) {
+      const double v = (s.observer.*(c.stat)).mean;
+      const bool ok = std::abs(v - t->mean.*(c.field)) <= t->sd.*(c.field);
+      o << ' ' << fmt(v, c.decimals) << (std::isfinite(v) ? (ok ? " ✓" : " ✗") : "") << " |";
+    }
+    o << '\n';
+  }
+}
+
 }  // namespace
+
+double success_rate(const ScenarioSummary& s) {
+  const int ran = s.trials - s.errors;
+  return ran > 0 ? static_cast<double>(s.successes) / ran : kNaN;
+}
+
+const ThesisTable* thesis_table(const std::string& label) {
+  if (label == "exp_a") return &kTableI;
+  if (label == "exp_b") return &kTableII;
+  return nullptr;
+}
 
 std::vector<ScenarioSummary> summarise(const std::vector<TrialRecord>& records) {
   std::vector<std::string> order;
@@ -149,13 +195,15 @@ std::string summary_markdown(const std::vector<ScenarioSummary>& sums, const std
        "final distance via the floor calibration), in the layout of the thesis's Tables I and "
        "II.\n\n";
   metric_table(o, sums, &ScenarioSummary::observer);
-  o << "\n## Success\n\n| scenario | trials | success | timeout | error | success rate | mean sim "
-       "time (s) | "
-       "mean wall time (s) |\n|---|---|---|---|---|---|---|---|\n";
+  thesis_section(o, sums);
+  o << "\n## Success\n\nThe success rate leaves out trials that ended in an error (a crashed "
+       "run says nothing about the method).\n\n| scenario | trials | success | timeout | error | "
+       "success rate | mean sim time (s) | mean wall time (s) "
+       "|\n|---|---|---|---|---|---|---|---|\n";
   for (const ScenarioSummary& s : sums)
     o << "| " << s.scenario << " | " << s.trials << " | " << s.successes << " | " << s.timeouts
-      << " | " << s.errors << " | " << fmt(s.trials ? 100.0 * s.successes / s.trials : kNaN, 1)
-      << " % | " << fmt(s.sim_time_mean_s, 1) << " | " << fmt(s.wall_time_mean_s, 2) << " |\n";
+      << " | " << s.errors << " | " << fmt(100.0 * success_rate(s), 1) << " % | "
+      << fmt(s.sim_time_mean_s, 1) << " | " << fmt(s.wall_time_mean_s, 2) << " |\n";
   o << "\n## Ground truth\n\nThe same metrics from the physics (box pose, marker centres on the "
        "floor), so the "
        "Observer's error is visible.\n\n";
@@ -202,9 +250,9 @@ std::string summary_csv(const std::vector<ScenarioSummary>& sums) {
           std::pair<const char*, const MetricStats*>{"truth", &s.truth}})
       for (const Column& c : kColumns) {
         const Stat& st = (*stats).*(c.stat);
-        o << s.scenario << ',' << s.trials << ',' << s.successes << ','
-          << num(s.trials ? static_cast<double>(s.successes) / s.trials : kNaN) << ',' << source
-          << ',' << c.key << ',' << st.n << ',' << num(st.mean) << ',' << num(st.sd) << '\n';
+        o << s.scenario << ',' << s.trials << ',' << s.successes << ',' << num(success_rate(s))
+          << ',' << source << ',' << c.key << ',' << st.n << ',' << num(st.mean) << ','
+          << num(st.sd) << '\n';
       }
   // Per-trial quantities over every trial that ran, not only the successes.
   for (const ScenarioSummary& s : sums)
@@ -213,9 +261,8 @@ std::string summary_csv(const std::vector<ScenarioSummary>& sums) {
           {"longest_markers_invalid_s", &s.longest_invalid_s},
           {"box_moved_m", &s.box_moved_m},
           {"box_turned_deg", &s.box_turned_deg}})
-      o << s.scenario << ',' << s.trials << ',' << s.successes << ','
-        << num(s.trials ? static_cast<double>(s.successes) / s.trials : kNaN) << ",trial," << key
-        << ',' << st->n << ',' << num(st->mean) << ',' << num(st->sd) << '\n';
+      o << s.scenario << ',' << s.trials << ',' << s.successes << ',' << num(success_rate(s))
+        << ",trial," << key << ',' << st->n << ',' << num(st->mean) << ',' << num(st->sd) << '\n';
   return o.str();
 }
 

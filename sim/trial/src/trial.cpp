@@ -232,14 +232,11 @@ std::vector<std::string> save_trial(const TrialOutput& out, const std::string& s
   files.push_back(stem + "_trace.csv");
   write_transitions_csv(out.transitions, stem + "_transitions.csv");
   files.push_back(stem + "_transitions.csv");
-  // The record last, written then renamed: its presence means the trial's files are complete.
-  const std::string path = stem + ".json", tmp = path + ".tmp";
-  {
-    std::ofstream f(tmp);
-    f << record_to_json(out.record) << '\n';
-    if (!f) throw std::runtime_error(tmp + ": cannot write");
-  }
-  std::filesystem::rename(tmp, path);
+  for (const std::string& f : files) fsync_file(f);
+  // The record last, atomically: its presence means the trial's files are complete, and a kill
+  // at any moment leaves the whole record or none.
+  const std::string path = stem + ".json";
+  write_file_atomic(path, record_to_json(out.record) + '\n');
   files.push_back(path);
   return files;
 }

@@ -28,6 +28,21 @@ cv::Mat plot_robot_paths(const std::vector<PlotTrial>& trials, const std::string
 cv::Mat plot_histogram(const std::vector<double>& values, int bins, const std::string& title,
                        const std::string& x_label);
 
+/// The colour of trial `i` of `n` in the path plots (the report's per-trial legend uses it).
+cv::Scalar trial_colour(std::size_t i, std::size_t n);
+
+/// One line of a sweep plot: per point, mean, SD and success rate (NaN: nothing to draw).
+struct SweepSeries {
+  std::string name;
+  std::vector<double> mean, sd, success_rate;
+};
+
+/// A metric against the swept value: one x position per point (labelled `points`), mean with
+/// SD bars and the success rate written beside each, one colour per series (seed set).
+cv::Mat plot_sweep(const std::vector<std::string>& points, const std::vector<SweepSeries>& series,
+                   const std::string& title, const std::string& x_label,
+                   const std::string& y_label);
+
 /// Draws every plot for each scenario into `plots_dir` (created if missing); returns the paths.
 /// Robot paths are drawn for scenarios whose robots are not docked at the start (Exp E style).
 std::vector<std::string> write_plots(const std::vector<PlotTrial>& trials,

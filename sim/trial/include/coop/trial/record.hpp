@@ -58,6 +58,10 @@ struct TrialRecord {
   /// Sizes for drawing the plots without the scenario file: arena (width, length), box
   /// (length, width), goal footprint (x, y), metres.
   sim::Vec2 arena_size, box_size, goal_size;
+  /// What a resumed batch matches finished trials by (with the seed): a hash of the scenario
+  /// files and --set overrides, and the software version (git describe) that ran the trial.
+  std::string scenario_hash;
+  std::string version;
 };
 
 /// One Observer frame: what it published and what was true at capture.
@@ -98,6 +102,16 @@ TrialTrace read_trace_csv(const std::string& path);
 
 void write_transitions_csv(const std::vector<RobotTransition>& transitions,
                            const std::string& path);
+
+/// `text` as a JSON string literal, quotes included.
+std::string json_quote(const std::string& text);
+
+/// Writes `text` to `path` so that a crash or kill at any moment leaves the old file or the whole
+/// new one: a temporary file beside it, fsync, rename, fsync of the folder. Throws on failure.
+void write_file_atomic(const std::string& path, const std::string& text);
+
+/// Flushes a written file to disk (so a record made durable after it never points at a lost one).
+void fsync_file(const std::string& path);
 
 /// A name usable as a file name: letters, digits, '-', '_', '.'; others become '_'.
 std::string safe_file_name(const std::string& text);

@@ -42,6 +42,18 @@ struct ScenarioSummary {
   double worst_longest_invalid_s = kNaN;
 };
 
+/// The success rate: successes over trials that ran to a verdict (errors are a broken run, not a
+/// failure of the method, so they count neither way). NaN when none did.
+double success_rate(const ScenarioSummary& summary);
+
+/// The thesis's published Table I (Experiment A) or Table II (Experiment B) (SPEC §8), for the
+/// scenarios labelled exp_a and exp_b; nullptr for every other scenario.
+struct ThesisTable {
+  const char* name;  ///< "Table I" / "Table II"
+  MetricSet mean, sd;
+};
+const ThesisTable* thesis_table(const std::string& scenario_label);
+
 /// Groups records by scenario (in order of first appearance) and summarises each.
 std::vector<ScenarioSummary> summarise(const std::vector<TrialRecord>& records);
 

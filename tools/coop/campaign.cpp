@@ -1,0 +1,155 @@
+#include "campaign.hpp"
+
+#include <yaml-cpp/yaml.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+namespace coop::cli {
+
+namespace fs = std::filesystem;
+
+std::vector<std::string> g_command_line;
+
+namespace {
+
+std::string read_all(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw std::runtime_error(path + ": cannot open");
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+std::uint64_t fnv1a(std::uint64_t h, const std::string& bytes) {
+  for (unsigned char c : bytes) {
+    h ^= c;
+    h *= 1099511628211ull;
+  }
+  return h;
+}
+
+std::vector<std::string> string_list(const YAML::Node& n) {
+  std::vector<std::string> out;
+  if (n && n.IsSequence())
+    for (const YAML::Node& v : n) out.push_back(v.as<std::string>());
+  return out;
+}
+
+std::string manifest_json(const BatchManifest& m) {
+  std::ostringstream o;
+  o << "{\n  \"version\": " << trial::json_quote(m.version)
+    << ",\n  \"command\": " << trial::json_quote(m.command) << ",\n  \"scenarios\": [";
+  for (std::size_t i = 0; i < m.scenarios.size(); ++i) {
+    const ManifestScenario& s = m.scenarios[i];
+    o << (i ? "," : "") << "\n    {\"label\": " << trial::json_quote(s.label)
+      << ", \"file\": " << trial::json_quote(s.file) << ", \"hash\": " << trial::json_quote(s.hash)
+      << ", \"base_seed\": " << s.base_seed << ", \"trials\": " << s.trials << ", \"overrides\": [";
+    for (std::size_t k = 0; k < s.overrides.size(); ++k)
+      o << (k ? ", " : "") << trial::json_quote(s.overrides[k]);
+    o << "]}";
+  }
+  o << "\n  ]\n}\n";
+  return o.str();
+}
+
+}  // namespace
+
+std::vector<std::string> scenario_chain(const std::string& path) {
+  // The loader has already accepted the file, so `extends:` is a top-level file name.
+  std::vector<std::string> chain{path};
+  fs::path current = path;
+  for (int depth = 0; depth < 64; ++depth) {
+    const YAML::Node doc = YAML::LoadFile(current.string());
+    if (!doc.IsMap() || !doc["extends"]) break;
+    current = current.parent_path() / doc["extends"].as<std::string>();
+    chain.push_back(current.lexically_normal().string());
+  }
+  return chain;
+}
+
+std::string scenario_hash(const std::string& path, const std::vector<std::string>& overrides) {
+  std::uint64_t h = 14695981039346656037ull;
+  for (const std::string& f : scenario_chain(path)) {
+    h = fnv1a(h, read_all(f));
+    h = fnv1a(h, std::string(1, '\0'));
+  }
+  for (const std::string& o : overrides) h = fnv1a(h, "--set " + o + '\n');
+  char buf[17];
+  std::snprintf(buf, sizeof buf, "%016llx", static_cast<unsigned long long>(h));
+  return buf;
+}
+
+std::optional<BatchManifest> read_manifest(const std::string& dir) {
+  const fs::path p = fs::path(dir) / "batch.json";
+  if (!fs::exists(p)) return std::nullopt;
+  try {
+    const YAML::Node n = YAML::LoadFile(p.string());
+    BatchManifest m;
+    m.version = n["version"].as<std::string>("");
+    m.command = n["command"].as<std::string>("");
+    for (const YAML::Node& s : n["scenarios"])
+      m.scenarios.push_back(
+          ManifestScenario{s["label"].as<std::string>(), s["file"].as<std::string>(""),
+                           s["hash"].as<std::string>(""), s["base_seed"].as<std::uint64_t>(0),
+                           s["trials"].as<int>(0), string_list(s["overrides"])});
+    return m;
+  } catch (const std::exception& e) {
+    throw std::runtime_error(p.string() + ": bad batch manifest: " + e.what());
+  }
+}
+
+void write_manifest(const std::string& dir, const BatchManifest& m) {
+  BatchManifest merged = read_manifest(dir).value_or(BatchManifest{});
+  merged.version = m.version;
+  merged.command = m.command;
+  for (const ManifestScenario& s : m.scenarios) {
+    bool replaced = false;
+    for (ManifestScenario& old : merged.scenarios)
+      if (old.label == s.label) old = s, replaced = true;
+    if (!replaced) merged.scenarios.push_back(s);
+    // The files as they were when the trials ran, for the report and for repeating the batch.
+    const fs::path copy = fs::path(dir) / "scenarios" / trial::safe_file_name(s.label);
+    fs::create_directories(copy);
+    for (const std::string& f : scenario_chain(s.file))
+      trial::write_file_atomic((copy / fs::path(f).filename()).string(), read_all(f));
+  }
+  fs::create_directories(dir);
+  trial::write_file_atomic((fs::path(dir) / "batch.json").string(), manifest_json(merged));
+}
+
+std::map<int, trial::TrialRecord> scan_records(const std::string& dir, const std::string& label) {
+  std::map<int, trial::TrialRecord> out;
+  const fs::path folder = fs::path(dir) / "trials" / trial::safe_file_name(label);
+  if (!fs::is_directory(folder)) return out;
+  for (const fs::directory_entry& f : fs::directory_iterator(folder)) {
+    const std::string name = f.path().filename().string();
+    if (f.path().extension() != ".json" || name.rfind("trial_", 0) != 0) continue;
+    try {
+      for (trial::TrialRecord& r : trial::read_records_jsonl(f.path().string()))
+        out[r.trial] = std::move(r);
+    } catch (const std::exception&) {
+      // An unreadable record counts as missing: the trial runs again.
+    }
+  }
+  return out;
+}
+
+std::string shell_quote(const std::string& w) {
+  if (!w.empty() && w.find_first_not_of("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ"
+                                        "0123456789-_./=:,+@%") == std::string::npos)
+    return w;
+  std::string out = "'";
+  for (char c : w) out += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return out + "'";
+}
+
+std::string shell_command(const std::vector<std::string>& argv) {
+  std::string out;
+  for (const std::string& a : argv) out += (out.empty() ? "" : " ") + shell_quote(a);
+  return out;
+}
+
+}  // namespace coop::cli
