@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 #include <sys/wait.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -79,7 +80,167 @@ TEST(Cli, MissingFileUnknownOptionAndBadSetAreErrors) {
   EXPECT_NE(empty_out.output.find("--out"), std::string::npos) << empty_out.output;
   EXPECT_NE(run("").exit_code, 0);
   EXPECT_NE(run("frobnicate").exit_code, 0);
-  EXPECT_NE(run("summarize /nonexistent/dir").exit_code, 0);
+  EXPECT_EQ(run("summarize /nonexistent/dir").exit_code, 2);
+  EXPECT_EQ(run("report /nonexistent/dir").exit_code, 2);
+  const Result version = run("--version");
+  EXPECT_EQ(version.exit_code, 0);
+  EXPECT_EQ(version.output.rfind("coop ", 0), 0u) << version.output;
+  EXPECT_GT(version.output.size(), 7u) << version.output;
+  const Result help = run("--help");
+  EXPECT_NE(help.output.find("130 interrupted"), std::string::npos) << help.output;
+}
+
+TEST(Cli, RunExitsOneOnATimeout) {
+  const fs::path dir = temp_dir("run_timeout");
+  const Result r =
+      run("run scenarios/exp_a.yaml --quiet --set experiment.time_limit_s=2 --out " + dir.string());
+  EXPECT_EQ(r.exit_code, 1) << r.output;
+  const auto recs = coop::trial::read_records_jsonl((dir / "trials/exp_a/trial_0.json").string());
+  ASSERT_EQ(recs.size(), 1u);
+  EXPECT_EQ(recs[0].outcome, coop::trial::Outcome::kTimeout);
+  EXPECT_EQ(recs[0].scenario_hash.size(), 16u) << recs[0].scenario_hash;
+  EXPECT_FALSE(recs[0].version.empty());
+}
+
+std::string slurp(const fs::path& p) {
+  std::ifstream in(p);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+// Re-running resumes (finished trials untouched, counted as skipped); a changed scenario is
+// refused and touches nothing; --force keeps the old records; --fresh starts again, saying so.
+TEST(Cli, BatchResumesAndRefusesAChangedScenario) {
+  const fs::path dir = temp_dir("resume");
+  const std::string base = "batch scenarios/exp_a.yaml -j 2 --no-progress --timelapse-trials 0 ";
+  const std::string limit = "--set experiment.time_limit_s=3 --out " + dir.string();
+  const Result first = run(base + "--trials 2 " + limit);
+  EXPECT_EQ(first.exit_code, 1) << "every trial timed out\n" << first.output;
+  const fs::path rec0 = dir / "trials/exp_a/trial_0.json";
+  const std::string before = slurp(rec0);
+  ASSERT_FALSE(before.empty()) << first.output;
+  const auto mtime = fs::last_write_time(rec0);
+
+  const Result more = run(base + "--trials 3 " + limit);
+  EXPECT_EQ(more.exit_code, 1) << more.output;
+  EXPECT_NE(more.output.find("2 of 3 trials already done (skipped)"), std::string::npos)
+      << more.output;
+  EXPECT_EQ(slurp(rec0), before);
+  EXPECT_EQ(fs::last_write_time(rec0), mtime) << "a finished trial was run again";
+  EXPECT_EQ(coop::trial::read_records_jsonl((dir / "records.jsonl").string()).size(), 3u);
+
+  const std::string changed =
+      base + "--trials 3 --set experiment.time_limit_s=4 --out " + dir.string();
+  const Result refused = run(changed);
+  EXPECT_EQ(refused.exit_code, 2) << refused.output;
+  EXPECT_NE(refused.output.find("refusing to mix them"), std::string::npos) << refused.output;
+  EXPECT_NE(refused.output.find("--fresh"), std::string::npos) << refused.output;
+  EXPECT_EQ(slurp(rec0), before);
+
+  const Result forced = run(changed + " --force");
+  EXPECT_EQ(forced.exit_code, 1) << forced.output;
+  EXPECT_NE(forced.output.find("3 of 3 trials already done"), std::string::npos) << forced.output;
+  EXPECT_EQ(slurp(rec0), before);
+
+  const Result fresh = run(changed + " --fresh");
+  EXPECT_EQ(fresh.exit_code, 1) << fresh.output;
+  EXPECT_NE(fresh.output.find("--fresh: removing 3 earlier records"), std::string::npos)
+      << fresh.output;
+  const auto recs = coop::trial::read_records_jsonl((dir / "records.jsonl").string());
+  ASSERT_EQ(recs.size(), 3u);
+  for (const auto& r : recs) EXPECT_DOUBLE_EQ(r.sim_time_s, 4.0) << r.trial;
+}
+
+bool any_process_mentions(const std::string& text) {
+  for (const fs::directory_entry& p : fs::directory_iterator("/proc")) {
+    std::ifstream in(p.path() / "cmdline");
+    std::string cmd((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    if (cmd.find(text) != std::string::npos && cmd.find("sh\0-c") == std::string::npos) return true;
+  }
+  return false;
+}
+
+// A batch started in the background by a script inherits SIGINT as ignored; SIGINT must still
+// stop it: workers stopped, finished records whole, the summary lists the missing trials, exit
+// 130. Running the same command again completes the batch.
+TEST(Cli, InterruptedBatchKeepsRecordsAndResumes) {
+  const fs::path dir = temp_dir("interrupt");
+  const std::string cmd = std::string(COOP_EXE) +
+                          " batch scenarios/exp_a.yaml --trials 6 -j 2 --no-progress "
+                          "--timelapse-trials 0 --out " +
+                          dir.string();
+  const std::string first = (dir / "trials/exp_a/trial_0.json").string();
+  const std::string script = "sh -c 'trap \"\" INT; " + cmd + " & p=$!; while [ ! -e " + first +
+                             " ]; do sleep 0.05; done; kill -INT $p; wait $p; echo rc=$?' 2>&1";
+  FILE* p = popen(script.c_str(), "r");
+  ASSERT_NE(p, nullptr);
+  std::string out;
+  char buf[4096];
+  while (std::size_t n = fread(buf, 1, sizeof buf, p)) out.append(buf, n);
+  pclose(p);
+  EXPECT_NE(out.find("rc=130"), std::string::npos) << out;
+  EXPECT_FALSE(any_process_mentions(dir.string() + "\0")) << "a worker outlived the batch";
+  const auto recs = coop::trial::read_records_jsonl((dir / "records.jsonl").string());
+  ASSERT_GE(recs.size(), 1u) << out;
+  ASSERT_LT(recs.size(), 6u) << out;
+  for (const auto& r : recs) EXPECT_NE(r.outcome, coop::trial::Outcome::kError) << r.stop_reason;
+  EXPECT_NE(slurp(dir / "summary.md").find("trials missing (no record)"), std::string::npos);
+  const Result summary = run("summarize " + dir.string());
+  EXPECT_EQ(summary.exit_code, 1) << "trials are missing\n" << summary.output;
+
+  const Result resumed =
+      run("batch scenarios/exp_a.yaml --trials 6 -j 2 --no-progress "
+          "--timelapse-trials 0 --out " +
+          dir.string());
+  EXPECT_EQ(resumed.exit_code, 0) << resumed.output;
+  EXPECT_EQ(coop::trial::read_records_jsonl((dir / "records.jsonl").string()).size(), 6u);
+}
+
+// One batch per grid point (linked keys move together, seeds are points too), sweep.csv with
+// one row per point, one plot per metric, and the report.
+TEST(Cli, SweepRunsTheCrossProduct) {
+  const fs::path dir = temp_dir("sweep");
+  const Result r =
+      run("sweep scenarios/exp_a.yaml --grid behavior.push_min_s,behavior.push_max_s=4:6,5:8 "
+          "--seeds 7,8 --trials 1 -j 2 --no-progress --set experiment.time_limit_s=2 --out " +
+          dir.string());
+  EXPECT_EQ(r.exit_code, 1) << r.output;
+  const std::string csv = slurp(dir / "sweep.csv");
+  EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 5) << csv;
+  EXPECT_NE(csv.find("behavior.push_min_s=5__behavior.push_max_s=8__seed=8,5,8,8,1,0,1,0,0,0"),
+            std::string::npos)
+      << csv;
+  for (const char* f : {"plots/sweep_completion_time_s.png", "plots/sweep_path_efficiency.png",
+                        "plots/sweep_success_rate.png", "report.html",
+                        "behavior.push_min_s=4__behavior.push_max_s=6__seed=7/report.html"})
+    EXPECT_TRUE(fs::exists(dir / f)) << f;
+  const auto rec = coop::trial::read_records_jsonl(
+      (dir / "behavior.push_min_s=4__behavior.push_max_s=6__seed=7/records.jsonl").string());
+  ASSERT_EQ(rec.size(), 1u);
+  EXPECT_EQ(rec[0].seed, 7u);
+  // Again: every point resumes, nothing runs.
+  const Result again =
+      run("sweep scenarios/exp_a.yaml --grid behavior.push_min_s,behavior.push_max_s=4:6,5:8 "
+          "--seeds 7,8 --trials 1 -j 2 --no-progress --set experiment.time_limit_s=2 --out " +
+          dir.string());
+  EXPECT_EQ(std::count(again.output.begin(), again.output.end(), '['), 0) << again.output;
+  EXPECT_EQ(run("sweep scenarios/exp_a.yaml --grid a,b=1:2,3 --out " + dir.string()).exit_code, 2);
+}
+
+// --slurm --dry-run prints the array (one task per chunk) and the merge job, and writes nothing.
+TEST(Cli, SlurmDryRunPrintsTheArray) {
+  const fs::path dir = temp_dir("slurm_dry") / "out";
+  const Result r =
+      run("batch scenarios/exp_a.yaml --trials 5 --slurm --chunk 2 --partition p1 "
+          "--time 0:10:00 --dry-run --out " +
+          dir.string());
+  EXPECT_EQ(r.exit_code, 0) << r.output;
+  for (const char* text : {"#SBATCH --array=0-2", "#SBATCH --partition=p1",
+                           "#SBATCH --time=0:10:00", "--trial 4", "summarize"})
+    EXPECT_NE(r.output.find(text), std::string::npos) << text << "\n" << r.output;
+  EXPECT_FALSE(fs::exists(dir));
+  EXPECT_EQ(run("batch scenarios/exp_a.yaml --dry-run").exit_code, 2);
 }
 
 // Batch of 3 short trials, one of whose workers aborts: its trial is an error record, the
@@ -92,7 +253,7 @@ TEST(Cli, BatchRecordsACrashedWorkerAndSummarizeRoundTrips) {
           "--out " +
               dir.string(),
           "COOP_WORKER_ABORT_TRIAL=1");
-  EXPECT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_EQ(r.exit_code, 3) << "a crashed worker is exit code 3\n" << r.output;
   const auto recs = coop::trial::read_records_jsonl((dir / "records.jsonl").string());
   ASSERT_EQ(recs.size(), 3u) << r.output;
   EXPECT_EQ(recs[0].trial, 0);
@@ -111,11 +272,14 @@ TEST(Cli, BatchRecordsACrashedWorkerAndSummarizeRoundTrips) {
   before << std::ifstream(dir / "summary.md").rdbuf();
   fs::remove(dir / "summary.md");
   const Result s = run("summarize " + dir.string());
-  EXPECT_EQ(s.exit_code, 0) << s.output;
+  EXPECT_EQ(s.exit_code, 3) << "the folder holds an errored trial\n" << s.output;
+  EXPECT_NE(s.output.find("trial 1 (seed 1002): error: worker killed by signal"), std::string::npos)
+      << s.output;
   std::stringstream after;
   after << std::ifstream(dir / "summary.md").rdbuf();
   EXPECT_EQ(before.str(), after.str());
-  EXPECT_NE(after.str().find("| exp_a | 3 | 0 | 2 | 1 |"), std::string::npos) << after.str();
+  EXPECT_NE(after.str().find("| exp_a | 3 | 0 | 2 | 1 | 0.0 % |"), std::string::npos)
+      << after.str();
 }
 
 }  // namespace

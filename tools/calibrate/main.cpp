@@ -19,6 +19,7 @@
 
 #include "coop/observer/calibration.hpp"
 #include "coop/observer/floor_mapper.hpp"
+#include "coop_tool.hpp"
 
 namespace {
 
@@ -107,7 +108,10 @@ Args parse(int argc, char** argv) {
         usage_error("--floor-origin needs X,Y in metres, got '" + v + "'");
       a.has_origin = true;
     } else if (k == "--help" || k == "-h") {
-      std::cout << kUsage;
+      std::cout << kUsage << coop::tool::kExitCodesHelp;
+      std::exit(0);
+    } else if (k == "--version") {
+      std::cout << coop::tool::version_line("coop-calibrate") << "\n";
       std::exit(0);
     } else
       usage_error("unknown option " + k);

@@ -3,6 +3,7 @@
 // swept value. `coop summarize SWEEP_DIR` re-makes them (the merge step after Slurm).
 #include <yaml-cpp/yaml.h>
 
+#include <cctype>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -35,6 +36,17 @@ struct SweepManifest {
   std::vector<Point> points;
 };
 
+// A point's folder: "key=value" parts kept readable; anything but letters, digits and -_.= → _.
+std::string folder_name(const std::string& text) {
+  std::string out;
+  for (char c : text)
+    out +=
+        std::isalnum(static_cast<unsigned char>(c)) || c == '-' || c == '_' || c == '.' || c == '='
+            ? c
+            : '_';
+  return out;
+}
+
 std::vector<Point> cross_product(const SweepOptions& o) {
   std::vector<Point> points{Point{}};
   for (const SweepOptions::Axis& axis : o.axes) {
@@ -63,7 +75,7 @@ std::vector<Point> cross_product(const SweepOptions& o) {
       out.push_back(q);
     }
   }
-  for (Point& p : out) p.name = trial::safe_file_name(p.name);
+  for (Point& p : out) p.name = folder_name(p.name);
   return out;
 }
 

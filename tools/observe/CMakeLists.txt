@@ -3,7 +3,7 @@ if(COOP_ROBOT_ONLY)
   return()
 endif()
 add_executable(coop-observe main.cpp source.cpp)
-target_link_libraries(coop-observe PRIVATE coop::observer coop::net coop::options)
+target_link_libraries(coop-observe PRIVATE coop::tool coop::observer coop::net coop::options)
 # Thresholds from a scenario file's observer: section when the scenario loader is built.
 if(TARGET coop_scenario)
   target_link_libraries(coop-observe PRIVATE coop::scenario)

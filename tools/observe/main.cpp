@@ -22,6 +22,7 @@
 #include "source.hpp"
 #ifdef COOP_HAVE_SCENARIO
 #include "coop/sim/scenario_loader.hpp"
+#include "coop_tool.hpp"
 #endif
 
 namespace {
@@ -88,7 +89,10 @@ Args parse(int argc, char** argv) {
       else if (k == "--key")
         a.key = value();
       else if (k == "--help" || k == "-h") {
-        std::cout << kUsage;
+        std::cout << kUsage << coop::tool::kExitCodesHelp;
+        std::exit(0);
+      } else if (k == "--version") {
+        std::cout << coop::tool::version_line("coop-observe") << "\n";
         std::exit(0);
       } else
         usage_error("unknown option " + k);

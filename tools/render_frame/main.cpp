@@ -12,6 +12,7 @@
 
 #include "coop/sim/render/scene_renderer.hpp"
 #include "coop/sim/scenario_loader.hpp"
+#include "coop_tool.hpp"
 
 namespace {
 
@@ -20,7 +21,8 @@ void usage() {
                "usage: coop-render-frame SCENARIO.yaml --out FRAME.png [--eye ROBOT_INDEX]\n"
                "         [--no-lens] [--no-noise] [--checkerboard] [--set key=value]...\n"
                "Renders the initial scene from the Observer's camera, or from a robot's eye\n"
-               "(--eye, 0-based index in the scenario's robot list).\n");
+               "(--eye, 0-based index in the scenario's robot list).\n%s",
+               coop::tool::kExitCodesHelp);
 }
 
 coop::sim::WorldSnapshot initial_snapshot(const coop::sim::Scenario& sc) {
@@ -65,6 +67,9 @@ int main(int argc, char** argv) {
         overrides.push_back(coop::sim::parse_override(next()));
       else if (a == "-h" || a == "--help") {
         usage();
+        return 0;
+      } else if (a == "--version") {
+        std::printf("%s\n", coop::tool::version_line("coop-render-frame").c_str());
         return 0;
       } else if (!a.empty() && a[0] == '-')
         throw std::invalid_argument("unknown option " + a);

@@ -9,6 +9,6 @@ if(NOT TARGET coop_platform_khepera)
   return()
 endif()
 add_executable(coop-robot main.cpp)
-target_link_libraries(coop-robot PRIVATE coop_robot_file coop::platform_khepera coop::net
+target_link_libraries(coop-robot PRIVATE coop::tool coop_robot_file coop::platform_khepera coop::net
                                          coop::behaviors coop::options)
 coop_robot_side(coop-robot)

@@ -18,6 +18,7 @@
 #include "coop/khepera/khepera_robot.hpp"
 #include "coop/khepera/stop_signal.hpp"
 #include "coop/net/link.hpp"
+#include "coop_tool.hpp"
 #include "robot_file.hpp"
 
 namespace {
@@ -190,7 +191,7 @@ int main(int argc, char** argv) {
       std::cout << kUsage << "Built with " << kLibkhepera << ".\n";
       return 0;
     } else if (a == "--version") {
-      std::cout << "coop-robot 0.1.0 (" << kLibkhepera << ")\n";
+      std::cout << coop::tool::version_line("coop-robot") << " (" << kLibkhepera << ")\n";
       return 0;
     } else if (a == "--check") {
       check_only = true;

@@ -7,4 +7,4 @@ if(NOT TARGET coop::scenario OR NOT TARGET coop::world)
 endif()
 
 add_executable(coop-world-demo main.cpp)
-target_link_libraries(coop-world-demo PRIVATE coop::world coop::scenario coop::options)
+target_link_libraries(coop-world-demo PRIVATE coop::tool coop::world coop::scenario coop::options)

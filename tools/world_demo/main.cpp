@@ -10,6 +10,7 @@
 
 #include "coop/sim/scenario_loader.hpp"
 #include "coop/sim/world.hpp"
+#include "coop_tool.hpp"
 
 namespace {
 
@@ -56,7 +57,10 @@ Options parse_args(int argc, char** argv) {
       return argv[++i];
     };
     if (a == "--help" || a == "-h") {
-      std::cout << kUsage;
+      std::cout << kUsage << coop::tool::kExitCodesHelp;
+      std::exit(0);
+    } else if (a == "--version") {
+      std::cout << coop::tool::version_line("coop-world-demo") << "\n";
       std::exit(0);
     } else if (a == "--set") {
       o.overrides.push_back(parse_override(value()));
