@@ -20,26 +20,26 @@ packages=(
   slurmctld slurmd slurm-client munge
 )
 
+missing=()
+for p in "${packages[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+# The armhf cross build (tools/cross-test.sh) links Debian's armhf libsodium (multiarch), and a
+# static libkhepera.a needs libv4l2 and libjpeg as K-Team's programs link them.
+need_armhf=0
+dpkg --print-foreign-architectures | grep -qx armhf || need_armhf=1
+if [ ${#missing[@]} -eq 0 ] && [ $need_armhf -eq 0 ]; then
+  echo "install-deps: all ${#packages[@]} packages present"
+  exit 0
+fi
+
 # As root it installs directly; otherwise through sudo (a fresh container has root and no sudo).
 SUDO=""
 if [ "$(id -u)" -ne 0 ]; then
   command -v sudo >/dev/null || { echo "install-deps: run as root (no sudo on this machine)" >&2; exit 1; }
   SUDO=sudo
 fi
-# The armhf cross build (tools/cross-test.sh) links Debian's armhf libsodium (multiarch), and a
-# static libkhepera.a needs libv4l2 and libjpeg as K-Team's programs link them.
-if ! dpkg --print-foreign-architectures | grep -qx armhf; then
-  $SUDO dpkg --add-architecture armhf
-fi
-
-missing=()
-for p in "${packages[@]}"; do
-  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
-done
-if [ ${#missing[@]} -eq 0 ]; then
-  echo "install-deps: all ${#packages[@]} packages present"
-  exit 0
-fi
+[ $need_armhf -eq 0 ] || $SUDO dpkg --add-architecture armhf
 echo "install-deps: installing ${missing[*]}"
 $SUDO apt-get update -qq
 DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}"

@@ -166,10 +166,12 @@ bool any_process_mentions(const std::string& text) {
 // 130. Running the same command again completes the batch.
 TEST(Cli, InterruptedBatchKeepsRecordsAndResumes) {
   const fs::path dir = temp_dir("interrupt");
-  const std::string cmd = std::string(COOP_EXE) +
-                          " batch scenarios/exp_a.yaml --trials 6 -j 2 --no-progress "
-                          "--timelapse-trials 0 --out " +
-                          dir.string();
+  // 60 simulated seconds of A's 130: every trial times out (exit 1 when complete), ~1 s each.
+  const std::string args =
+      "batch scenarios/exp_a.yaml --trials 6 -j 2 --no-progress --timelapse-trials 0 --set "
+      "experiment.time_limit_s=60 --out " +
+      dir.string();
+  const std::string cmd = std::string(COOP_EXE) + " " + args;
   const std::string first = (dir / "trials/exp_a/trial_0.json").string();
   const std::string script = "sh -c 'trap \"\" INT; " + cmd + " & p=$!; while [ ! -e " + first +
                              " ]; do sleep 0.05; done; kill -INT $p; wait $p; echo rc=$?' 2>&1";
@@ -189,11 +191,11 @@ TEST(Cli, InterruptedBatchKeepsRecordsAndResumes) {
   const Result summary = run("summarize " + dir.string());
   EXPECT_EQ(summary.exit_code, 1) << "trials are missing\n" << summary.output;
 
-  const Result resumed =
-      run("batch scenarios/exp_a.yaml --trials 6 -j 2 --no-progress "
-          "--timelapse-trials 0 --out " +
-          dir.string());
-  EXPECT_EQ(resumed.exit_code, 0) << resumed.output;
+  const Result resumed = run(args);
+  EXPECT_EQ(resumed.exit_code, 1) << resumed.output;
+  EXPECT_NE(resumed.output.find(std::to_string(recs.size()) + " of 6 trials already done"),
+            std::string::npos)
+      << resumed.output;
   EXPECT_EQ(coop::trial::read_records_jsonl((dir / "records.jsonl").string()).size(), 6u);
 }
 

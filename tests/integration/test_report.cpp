@@ -57,10 +57,14 @@ TEST(Report, OpensInHeadlessChromiumWithEveryImageAndTable) {
   fs::remove_all(dir);
   fs::create_directories(dir);
   const fs::path out = dir / "results";
-  const int rc = shell(std::string(COOP_EXE) +
-                       " batch scenarios/exp_a.yaml scenarios/exp_b.yaml --trials 2 -j 2 "
-                       "--timelapse-trials 1 --no-progress --out " +
-                       out.string() + " >" + (dir / "batch.txt").string() + " 2>&1");
+#ifdef COOP_TEST_UNDER_SANITIZERS
+  const std::string trials = "--trials 1 --set experiment.time_limit_s=20";  // whole ones: minutes
+#else
+  const std::string trials = "--trials 2";
+#endif
+  const int rc = shell(std::string(COOP_EXE) + " batch scenarios/exp_a.yaml scenarios/exp_b.yaml " +
+                       trials + " -j 2 --timelapse-trials 1 --no-progress --out " + out.string() +
+                       " >" + (dir / "batch.txt").string() + " 2>&1");
   ASSERT_LE(rc, 1) << slurp(dir / "batch.txt");
   const fs::path report = out / "report.html";
   ASSERT_TRUE(fs::exists(report));

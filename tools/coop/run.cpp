@@ -1,5 +1,6 @@
 // `coop run`: one trial, its files, and a short report.
 #include <signal.h>
+#include <sys/prctl.h>
 #include <unistd.h>
 
 #include <cmath>
@@ -69,6 +70,9 @@ int cmd_run(const RunOptions& o) {
       o.worker && k && std::atoi(k) == o.trial)
     std::abort();
   stop_on_signals();
+  // A worker whose batch died (SIGKILL leaves it no chance to stop them) stops too, rather than
+  // race the resumed batch for its trial.
+  if (o.worker) prctl(PR_SET_PDEATHSIG, SIGTERM);
   const std::string label = trial::scenario_label(sc);
   const std::string stem = trial::trial_stem(o.common.out_dir, label, o.trial);
   if (!o.worker && std::filesystem::exists(stem + ".json"))
