@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Crash safety, measured: runs a batch, kills it at random moments (SIGINT, SIGTERM or SIGKILL to
-# the batch, uniform 0.5–4 s after each start) KILLS times, resuming it after each kill; checks
+# the batch, uniform 1–8 s after each start) KILLS times, resuming it after each kill; checks
 # after every kill that no record was lost or changed and every record is whole JSON; then
 # resumes to the end and compares the records with an uninterrupted run's (byte for byte except
 # wall time). Prints one line per kill and a verdict. Not part of CI (minutes).
@@ -33,7 +33,7 @@ lost=0
 : >"$tmp/before"
 for k in $(seq "$kills"); do
   sig=$(shuf -n1 -e INT TERM KILL)
-  delay=$(python3 -c 'import random; print(round(random.uniform(0.5, 4.0), 2))')
+  delay=$(python3 -c 'import random; print(round(random.uniform(1.0, 8.0), 2))')
   "$coop" "${args[@]}" --out "$tmp/killed" >"$tmp/run_$k.txt" 2>&1 &
   pid=$!
   sleep "$delay"

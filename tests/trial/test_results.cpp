@@ -186,8 +186,12 @@ TEST(Summary, ObserverValidityAndBoxMotionOverEveryTrialThatRan) {
   EXPECT_NE(md.find("| C | 75.0 ± 35.4 | 50.0 | 200.0 ± 282.8 | 400.0 | 3.00 ± 1.00 |"),
             std::string::npos)
       << md;
-  EXPECT_NE(summary_csv(sums).find("C,4,2,0.5,trial,markers_valid_fraction,2,0.75,"),
-            std::string::npos);
+  // The success rate leaves the error out: 2 of the 3 trials that ran.
+  EXPECT_NE(summary_csv(sums).find("C,4,2,0.6666666667,trial,markers_valid_fraction,2,0.75,"),
+            std::string::npos)
+      << summary_csv(sums);
+  EXPECT_NEAR(success_rate(sums[0]), 2.0 / 3.0, 1e-12);
+  EXPECT_NE(md.find("| C | 4 | 2 | 1 | 1 | 66.7 % |"), std::string::npos) << md;
 }
 
 TEST(Summary, RecordsFileRoundTripGivesTheSameSummary) {
@@ -229,6 +233,45 @@ TEST(Plots, HistogramCountsEveryFiniteValue) {
   const cv::Mat img = plot_histogram({1, 2, 3, kNaN, 8}, 8, "t", "mm");
   EXPECT_FALSE(img.empty());
   EXPECT_THROW(plot_histogram({1}, 0, "t", "mm"), std::invalid_argument);
+}
+
+TEST(Summary, ThesisTablesBesideExperimentsAAndBOnly) {
+  // exp_a's mean time 160 s is within Table I's SD (167.14 ± 67.41); exp_b's 300 s is not
+  // within Table II's (141.57 ± 48.00); another scenario gets no thesis rows.
+  const std::vector<TrialRecord> recs = {
+      synthetic("exp_a", 0, 150, Outcome::kSuccess), synthetic("exp_a", 1, 170, Outcome::kSuccess),
+      synthetic("exp_b", 0, 300, Outcome::kSuccess), synthetic("study", 0, 100, Outcome::kSuccess)};
+  const std::string md = summary_markdown(summarise(recs), "x");
+  EXPECT_NE(md.find("| exp_a thesis Table I mean | 167.14 |"), std::string::npos) << md;
+  EXPECT_NE(md.find("| exp_b thesis Table II SD | 48.00 |"), std::string::npos) << md;
+  EXPECT_NE(md.find("| exp_a simulated mean | 160.00 ✓ |"), std::string::npos) << md;
+  EXPECT_NE(md.find("| exp_b simulated mean | 300.00 ✗ |"), std::string::npos) << md;
+  EXPECT_EQ(md.find("study thesis"), std::string::npos) << md;
+  EXPECT_EQ(thesis_table("exp_c"), nullptr);
+}
+
+TEST(Records, AtomicWriteReplacesWholeAndLeavesNoTemporary) {
+  const std::filesystem::path dir =
+      std::filesystem::temp_directory_path() / "coop_results_test_atomic";
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  const std::string path = (dir / "trial_0.json").string();
+  write_file_atomic(path, "old\n");
+  write_file_atomic(path, "new record\n");
+  std::ifstream in(path);
+  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  EXPECT_EQ(text, "new record\n");
+  EXPECT_EQ(std::distance(std::filesystem::directory_iterator(dir), {}), 1) << "a temporary left";
+  EXPECT_THROW(write_file_atomic((dir / "no_such_dir" / "x.json").string(), "x"),
+               std::runtime_error);
+  // The new record fields round-trip.
+  TrialRecord r = synthetic("exp_a", 2, 120, Outcome::kSuccess);
+  r.scenario_hash = "0123456789abcdef";
+  r.version = "v1-2-gabcdef-dirty";
+  const TrialRecord back = record_from_json(record_to_json(r), "test");
+  EXPECT_EQ(back.scenario_hash, r.scenario_hash);
+  EXPECT_EQ(back.version, r.version);
+  EXPECT_EQ(record_to_json(back), record_to_json(r));
 }
 
 }  // namespace

@@ -165,36 +165,22 @@ std::optional<trial::TrialRecord> collect(const Job& job, const std::string& out
   return out.record;
 }
 
-// Blocks the signals the batch waits for, and makes sure they are delivered: a handler replaces
-// an inherited SIG_IGN (a background job of a script ignores SIGINT).
-class StopSignals {
- public:
-  StopSignals() {
-    sigemptyset(&set_);
-    for (int s : {SIGINT, SIGTERM, SIGCHLD, SIGHUP}) sigaddset(&set_, s);
-    struct sigaction sa {};
-    sa.sa_handler = [](int) {};
-    sigemptyset(&sa.sa_mask);
-    for (int s : {SIGINT, SIGTERM, SIGCHLD, SIGHUP}) sigaction(s, &sa, &old_[s]);
-    sigprocmask(SIG_BLOCK, &set_, &old_mask_);
-  }
-  ~StopSignals() {
-    sigprocmask(SIG_SETMASK, &old_mask_, nullptr);
-    for (int s : {SIGINT, SIGTERM, SIGHUP}) sigaction(s, &old_[s], nullptr);
-  }
-  /// The next signal (0 after `timeout_s` without one).
-  int wait(double timeout_s) {
-    timespec ts{
-        static_cast<time_t>(timeout_s),
-        static_cast<long>((timeout_s - static_cast<double>(static_cast<time_t>(timeout_s))) * 1e9)};
-    const int s = sigtimedwait(&set_, nullptr, &ts);
-    return s < 0 ? 0 : s;
-  }
+const int kHeld[] = {SIGINT, SIGTERM, SIGHUP, SIGCHLD};
 
- private:
-  sigset_t set_, old_mask_;
-  struct sigaction old_[32]{};
-};
+// The next held signal (0 after `timeout_s` without one; 0 s polls).
+int wait_signal(double timeout_s) {
+  sigset_t set;
+  sigemptyset(&set);
+  for (int s : kHeld) sigaddset(&set, s);
+  const auto whole = static_cast<time_t>(timeout_s);
+  const timespec ts{whole, static_cast<long>((timeout_s - static_cast<double>(whole)) * 1e9)};
+  const int s = sigtimedwait(&set, nullptr, &ts);
+  return s < 0 ? 0 : s;
+}
+
+bool is_stop(int sig) {
+  return sig == SIGINT || sig == SIGTERM || sig == SIGHUP;
+}
 
 }  // namespace
 
@@ -292,9 +278,31 @@ BatchPlan plan_batch(const BatchOptions& o) {
   return plan;
 }
 
+void hold_stop_signals() {
+  struct sigaction sa {};
+  sa.sa_handler = [](int) {};
+  sigemptyset(&sa.sa_mask);
+  sigset_t set;
+  sigemptyset(&set);
+  for (int s : kHeld) {
+    sigaction(s, &sa, nullptr);
+    sigaddset(&set, s);
+  }
+  sigprocmask(SIG_BLOCK, &set, nullptr);
+}
+
+int pending_stop_signal() {
+  sigset_t set;
+  sigpending(&set);
+  for (int s : {SIGINT, SIGTERM, SIGHUP})
+    if (sigismember(&set, s)) return s;
+  return 0;
+}
+
 int run_local(const BatchPlan& plan, const BatchOptions& o, const std::string& exe) {
   fs::create_directories(fs::path(o.common.out_dir) / "plots");
-  StopSignals signals;
+  // Workers check it: a worker that outlived its batch stops (run.cpp, stop_with_batch).
+  setenv("COOP_BATCH_PID", std::to_string(getpid()).c_str(), 1);
   Progress progress(static_cast<int>(plan.jobs.size()), o.progress_bar);
   std::map<pid_t, std::size_t> running;
   std::size_t next = 0;
@@ -302,14 +310,17 @@ int run_local(const BatchPlan& plan, const BatchOptions& o, const std::string& e
   double stop_time = 0;
   bool killed = false;
   while ((next < plan.jobs.size() && !stop_signal) || !running.empty()) {
-    while (!stop_signal && next < plan.jobs.size() && static_cast<int>(running.size()) < o.jobs) {
+    // A signal that came while planning or spawning is taken before anything more starts.
+    int sig = wait_signal(0.0);
+    while (!is_stop(sig) && !stop_signal && next < plan.jobs.size() &&
+           static_cast<int>(running.size()) < o.jobs) {
       const Job& job = plan.jobs[next];
       const std::string stem = trial::trial_stem(o.common.out_dir, job.label, job.trial);
       fs::create_directories(fs::path(stem).parent_path());
       running[spawn(worker_args(exe, job, o), stem + ".log")] = next++;
     }
-    const int sig = signals.wait(1.0);
-    if ((sig == SIGINT || sig == SIGTERM || sig == SIGHUP) && !stop_signal) {
+    if (!sig) sig = wait_signal(1.0);
+    if (is_stop(sig) && !stop_signal) {
       stop_signal = sig;
       stop_time = now_s();
       progress.interrupted();
@@ -344,10 +355,11 @@ int run_local(const BatchPlan& plan, const BatchOptions& o, const std::string& e
 }
 
 int cmd_batch(const BatchOptions& o, const std::string& exe) {
+  if (!o.slurm.enabled) hold_stop_signals();
   const BatchPlan plan = plan_batch(o);
   if (!o.slurm.dry_run) write_manifest(o.common.out_dir, plan.manifest);
   if (o.slurm.enabled) return submit_slurm({{o, plan}}, o.slurm, exe, o.common.out_dir);
-  const int stop_signal = run_local(plan, o, exe);
+  int stop_signal = run_local(plan, o, exe);
   FolderStatus status;
   if (!scan_any_records(o.common.out_dir)) {
     std::fprintf(stderr, "coop: no trial finished; nothing to summarise in %s\n",
@@ -355,6 +367,7 @@ int cmd_batch(const BatchOptions& o, const std::string& exe) {
   } else {
     status = summarize_dir(o.common.out_dir, plan.labels);
   }
+  if (!stop_signal) stop_signal = pending_stop_signal();  // one that came while summarising
   if (stop_signal) {
     std::fprintf(stderr, "coop: interrupted (%s); %d of %d trials of this batch are missing\n",
                  strsignal(stop_signal), status.missing, status.expected);

@@ -123,6 +123,11 @@ struct BatchPlan {
 /// Loads and checks every scenario and matches the folder's records (resume); throws UsageError
 /// when records of another scenario, version or seed are in the way (no --force / --fresh).
 BatchPlan plan_batch(const BatchOptions& options);
+/// Holds SIGINT, SIGTERM, SIGHUP and SIGCHLD for the rest of the process (blocked, with a handler
+/// in place of an inherited SIG_IGN), so none is lost before run_local takes them. Call first.
+void hold_stop_signals();
+/// A stop signal held and not yet taken (0: none).
+int pending_stop_signal();
 /// Runs the plan's trials over worker processes; returns the stop signal (0: ran to the end).
 int run_local(const BatchPlan& plan, const BatchOptions& options, const std::string& self_exe);
 /// The `coop run --worker` command line of one trial.

@@ -57,10 +57,7 @@ std::string esc(const std::string& s) {
 }
 
 std::string fmt(double v, int decimals) {
-  if (!std::isfinite(v)) return "–";
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "%.*f", decimals, v);
-  return buf;
+  return trial::format_fixed(v, decimals);
 }
 
 std::string read_text(const fs::path& p) {

@@ -38,6 +38,15 @@ void stop_on_signals() {
   sigaction(SIGTERM, &sa, nullptr);
 }
 
+// A worker whose batch died (SIGKILL gives it no chance to stop them) stops too, rather than
+// run its trial beside the resumed batch's. The batch names itself in COOP_BATCH_PID: if it is
+// already gone before the death signal was armed, the worker's parent is someone else.
+void stop_with_batch() {
+  prctl(PR_SET_PDEATHSIG, SIGTERM);
+  const char* batch = std::getenv("COOP_BATCH_PID");
+  if (batch && std::atol(batch) != static_cast<long>(getppid())) _exit(tool::kExitInterrupted);
+}
+
 }  // namespace
 
 // A trial that could not run still leaves a record, so a batch never loses it.
@@ -63,6 +72,7 @@ void print_metrics(const char* source, const trial::MetricSet& m) {
 
 int cmd_run(const RunOptions& o) {
   if (o.robots_external) return cmd_run_external(o);
+  if (o.worker) stop_with_batch();
   const sim::Scenario sc = load(o.common.scenarios.front(), o.common.overrides);
   check_trial_seeds(o.common.seed.value_or(sc.experiment.seed), o.trial, sc.source_file);
   // Fault injection for the batch's crash handling (tests/integration): a worker dies hard.
@@ -70,9 +80,6 @@ int cmd_run(const RunOptions& o) {
       o.worker && k && std::atoi(k) == o.trial)
     std::abort();
   stop_on_signals();
-  // A worker whose batch died (SIGKILL leaves it no chance to stop them) stops too, rather than
-  // race the resumed batch for its trial.
-  if (o.worker) prctl(PR_SET_PDEATHSIG, SIGTERM);
   const std::string label = trial::scenario_label(sc);
   const std::string stem = trial::trial_stem(o.common.out_dir, label, o.trial);
   if (!o.worker && std::filesystem::exists(stem + ".json"))

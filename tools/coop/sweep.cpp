@@ -255,6 +255,7 @@ int summarize_sweep(const std::string& dir) {
 }
 
 int cmd_sweep(const SweepOptions& o, const std::string& exe) {
+  if (!o.batch.slurm.enabled) hold_stop_signals();
   const std::vector<Point> points = cross_product(o);
   SweepManifest m{
       shell_command(g_command_line), COOP_VERSION, o.batch.common.scenarios.front(), {}, points};

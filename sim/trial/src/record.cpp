@@ -374,7 +374,9 @@ void fsync_file(const std::string& path) {
 }
 
 void write_file_atomic(const std::string& path, const std::string& text) {
-  const std::string tmp = path + ".tmp";
+  // Per process: two writers of one record (a worker orphaned by a killed batch, and the resumed
+  // batch's) never share a temporary file; the last rename wins with a whole file.
+  const std::string tmp = path + ".tmp." + std::to_string(::getpid());
   auto fail = [&](const std::string& what) {
     const std::string why = std::strerror(errno);
     throw std::runtime_error(what + ": " + why);

@@ -44,10 +44,7 @@ MetricStats stats_of(const std::vector<const TrialRecord*>& recs, MetricSet Tria
 }
 
 std::string fmt(double v, int decimals) {
-  if (!std::isfinite(v)) return "–";
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "%.*f", decimals, v);
-  return buf;
+  return format_fixed(v, decimals);
 }
 
 void metric_table(std::ostringstream& o, const std::vector<ScenarioSummary>& sums,
@@ -131,6 +128,13 @@ void thesis_section(std::ostringstream& o, const std::vector<ScenarioSummary>& s
 }
 
 }  // namespace
+
+std::string format_fixed(double v, int decimals) {
+  if (!std::isfinite(v)) return "–";
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.*f", decimals, v);
+  return buf;
+}
 
 double success_rate(const ScenarioSummary& s) {
   const int ran = s.trials - s.errors;

@@ -107,7 +107,7 @@ void write_transitions_csv(const std::vector<RobotTransition>& transitions,
 std::string json_quote(const std::string& text);
 
 /// Writes `text` to `path` so that a crash or kill at any moment leaves the old file or the whole
-/// new one: a temporary file beside it, fsync, rename, fsync of the folder. Throws on failure.
+/// new one: a temporary file beside it (named by the process id), fsync, rename, fsync of the folder. Throws on failure.
 void write_file_atomic(const std::string& path, const std::string& text);
 
 /// Flushes a written file to disk (so a record made durable after it never points at a lost one).

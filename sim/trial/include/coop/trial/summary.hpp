@@ -42,6 +42,9 @@ struct ScenarioSummary {
   double worst_longest_invalid_s = kNaN;
 };
 
+/// `v` with `decimals` decimals, "–" when it is not finite (the tables' number format).
+std::string format_fixed(double v, int decimals);
+
 /// The success rate: successes over trials that ran to a verdict (errors are a broken run, not a
 /// failure of the method, so they count neither way). NaN when none did.
 double success_rate(const ScenarioSummary& summary);
