@@ -1,9 +1,11 @@
 #!/usr/bin/env bash
 # Crash safety, measured: runs a batch, kills it at random moments (SIGINT, SIGTERM or SIGKILL to
-# the batch, uniform 1–8 s after each start) KILLS times, resuming it after each kill; checks
+# the batch, uniform KILL_MIN_S–KILL_MAX_S, default 2.5–10 s, after each start) KILLS times, resuming it after each kill; checks
 # after every kill that no record was lost or changed and every record is whole JSON; then
 # resumes to the end and compares the records with an uninterrupted run's (byte for byte except
-# wall time). Prints one line per kill and a verdict. Not part of CI (minutes).
+# wall time). Prints one line per kill and a verdict. Not part of CI (minutes). The delay starts
+# at 2.5 s: a SIGINT before the program runs at all (the dynamic loader takes up to ~1.5 s on a
+# loaded machine) is dropped by the kernel, since a background job inherits SIGINT as ignored.
 #
 #   tools/batch-kill-test.sh [BUILD_DIR] [KILLS] [TRIALS]     (default build-release 20 60)
 set -euo pipefail
@@ -33,7 +35,7 @@ lost=0
 : >"$tmp/before"
 for k in $(seq "$kills"); do
   sig=$(shuf -n1 -e INT TERM KILL)
-  delay=$(python3 -c 'import random; print(round(random.uniform(1.0, 8.0), 2))')
+  delay=$(python3 -c "import random; print(round(random.uniform(${KILL_MIN_S:-2.5}, ${KILL_MAX_S:-10}), 2))")
   "$coop" "${args[@]}" --out "$tmp/killed" >"$tmp/run_$k.txt" 2>&1 &
   pid=$!
   sleep "$delay"

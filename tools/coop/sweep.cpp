@@ -241,13 +241,13 @@ int summarize_sweep(const std::string& dir) {
              xs,
              series_of([&](const trial::ScenarioSummary& s) { return (s.observer.*(c.stat)).mean; },
                        [&](const trial::ScenarioSummary& s) { return (s.observer.*(c.stat)).sd; }),
-             label + ": " + c.axis + " against " + x_label, x_label, c.axis));
+             label + ": " + c.axis, x_label, c.axis));
   save("sweep_success_rate.png",
        trial::plot_sweep(
            xs,
            series_of([](const trial::ScenarioSummary& s) { return 100.0 * trial::success_rate(s); },
                      [](const trial::ScenarioSummary&) { return trial::kNaN; }),
-           label + ": success rate against " + x_label, x_label, "success rate (%)"));
+           label + ": success rate", x_label, "success rate (%)"));
   const std::string report = write_report(dir);
   std::printf("\nwrote %s/sweep.csv (%zu points), %zu plots in %s/plots and %s\n", dir.c_str(),
               m.points.size(), plots.size(), dir.c_str(), report.c_str());

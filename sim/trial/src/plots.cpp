@@ -263,7 +263,7 @@ cv::Mat plot_sweep(const std::vector<std::string>& points, const std::vector<Swe
   if (hi - lo < 1e-9) lo -= 0.5, hi += 0.5;
   const double pad = 0.12 * (hi - lo);
   const int left = 95, top = 50, w = 640, h = 380;
-  cv::Mat img(top + h + 90, left + w + 30, CV_8UC3, kWhite);
+  cv::Mat img(top + h + 115, left + w + 30, CV_8UC3, kWhite);
   const double n = static_cast<double>(points.size());
   Axes ax(img, cv::Rect(left, top, w, h), -0.5, n - 0.5, lo - pad, hi + 2 * pad);
   std::vector<double> ticks;
@@ -297,11 +297,11 @@ cv::Mat plot_sweep(const std::vector<std::string>& points, const std::vector<Swe
       }
     }
     if (line.size() >= 2) cv::polylines(img, line, false, colour, 1, cv::LINE_AA);
-    cv::putText(img, s.name, cv::Point(left + 10 + 170 * static_cast<int>(k), top + h + 80), kFont,
+    cv::putText(img, s.name, cv::Point(left + 10 + 170 * static_cast<int>(k), top + h + 78), kFont,
                 0.45, colour, 1, cv::LINE_AA);
   }
-  cv::putText(img, "mean +- SD over successful trials; % = success rate", cv::Point(left, top - 5),
-              kFont, 0.4, kBlack, 1, cv::LINE_AA);
+  cv::putText(img, "mean +- SD over successful trials; % = success rate",
+              cv::Point(left, top + h + 103), kFont, 0.4, kBlack, 1, cv::LINE_AA);
   return img;
 }
 
