@@ -9,13 +9,15 @@ box:
 goal:
   pose: {x_m: 1.829, y_m: 3.25, theta_deg: 0}
 
-# Docked behind the box (the −y side), facing it, one towards each end.
+# Docked behind the box (the −y side), facing it, one towards each end: 5.0 cm from the wall
+# (the clearance) and 2.6 mm from the box. Used only with dock_robots_behind_box off; A docks
+# its robots by rule (trial placement), so these do not move its trials.
 robots:
   - id: 0
-    pose: {x_m: 1.549, y_m: 0.1186, theta_deg: 90}
+    pose: {x_m: 1.549, y_m: 0.1206, theta_deg: 90}
     top_led: [40, 40, 255]
   - id: 1
-    pose: {x_m: 2.109, y_m: 0.1186, theta_deg: 90}
+    pose: {x_m: 2.109, y_m: 0.1206, theta_deg: 90}
     top_led: [255, 40, 200]
 
 behavior:

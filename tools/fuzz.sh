@@ -2,6 +2,9 @@
 # Builds every libFuzzer target (clang-14, ASan + UBSan, libraries coverage-instrumented) and
 # runs each for N seconds on its seed corpus. Fails on any crash, leak, timeout or sanitizer
 # report. Usage: tools/fuzz.sh [seconds]   (default $FUZZ_SECONDS or 60)
+# fuzz_scenario loads each input and, when it loads, builds the world, steps one simulated second
+# and runs the metrics (tests/fuzz/exercise.hpp). The executions of each run are printed
+# (stat::number_of_executed_units); docs/faults.md keeps the totals and findings.
 # Corpora are copied to a temporary directory: new inputs never land in the source tree.
 # Findings are kept in build-fuzz/findings/.
 set -euo pipefail

@@ -156,6 +156,22 @@ void Controller::sense(double now_s, Robot& robot) {
       if (p.robot_id != robot_id_) peers_.push_back(p);
     }
   }
+  expire_stale_peers(now_s);
+}
+
+void Controller::expire_stale_peers(double now_s) {
+  for (PeerStatus& p : peers_) {
+    const auto known = std::find(stale_peers_.begin(), stale_peers_.end(), p.robot_id);
+    if (now_s - p.stamp_s <= params_.peer_max_age_s) {
+      if (known != stale_peers_.end()) stale_peers_.erase(known);
+      continue;
+    }
+    p.status = Status::kInactive;
+    if (known == stale_peers_.end()) {
+      stale_peers_.push_back(p.robot_id);
+      ++peer_flags_expired_;
+    }
+  }
 }
 
 void Controller::drive(double left_mps, double right_mps) {

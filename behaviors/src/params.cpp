@@ -65,6 +65,7 @@ const BehaviorParamInfo kTable[] = {
     COOP_REAL(go_around_timeout_s, 0.0, 600.0, "go-around timeout, s"),
     COOP_REAL(go_around_extra_s, 0.0, 60.0, "go-around extra follow time, s"),
     COOP_REAL(go_around_lost_s, 0.0, 600.0, "go-around lost-box timeout, s"),
+    COOP_REAL(peer_max_age_s, 0.05, 600.0, "a peer flag older than this counts as INACTIVE, s"),
 };
 
 #undef COOP_REAL

@@ -2,7 +2,7 @@
 if(COOP_ROBOT_ONLY OR NOT EXISTS ${PROJECT_SOURCE_DIR}/sim/world/CMakeLists.txt)
   return()
 endif()
-add_library(coop_platform_sim STATIC src/backend.cpp)
+add_library(coop_platform_sim STATIC src/backend.cpp src/faulty_links.cpp)
 add_library(coop::platform_sim ALIAS coop_platform_sim)
 target_include_directories(coop_platform_sim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 # coop::world is defined later (sim/ is added after platform/); CMake resolves it at generate time.

@@ -4,6 +4,8 @@ find_package(yaml-cpp REQUIRED)
 add_library(coop_scenario STATIC
   src/tree.cpp
   src/reader.cpp
+  src/key_ranges.cpp
+  src/clearance.cpp
   src/decode_world.cpp
   src/decode_sensing.cpp
   src/checks.cpp

@@ -11,4 +11,5 @@ add_library(coop_trial STATIC src/placement.cpp src/stop.cpp src/trial.cpp src/t
                        src/realtime_trial.cpp src/loop_parts.cpp)
 add_library(coop::trial ALIAS coop_trial)
 target_link_libraries(coop_trial PUBLIC coop::results coop::sim_headers coop::render coop::robot_link
-                      PRIVATE coop::platform_sim coop::world coop::observer coop::net coop::options)
+                      PRIVATE coop::platform_sim coop::world coop::observer coop::net coop::scenario
+                              coop::options)

@@ -159,6 +159,40 @@ TEST(AlignBox, TakesTheTurnWhenThePeerStops) {
   EXPECT_EQ(rig.controller->status(), Status::kActive);
 }
 
+// A peer that falls silent while ACTIVE (its datagrams lost, or the robot dead) cannot hold us
+// waiting: after peer_max_age_s its flag counts as INACTIVE, and we take the turn.
+TEST(AlignBox, ASilentActivePeerExpiresAndWeTakeTheTurn) {
+  Rig rig;
+  rig.peers_live = false;
+  rig.robot.set_peer(2, Status::kActive, 0.0);
+  start_aligning(rig, kShiftLarge);
+  rig.run_for(0.5 * rig.params.peer_max_age_s);
+  EXPECT_FALSE(pushing(rig));
+  EXPECT_EQ(rig.controller->peer_flags_expired(), 0);
+  ASSERT_TRUE(rig.run_until([&] { return pushing(rig); }, rig.params.peer_max_age_s + 1.0));
+  EXPECT_EQ(rig.controller->status(), Status::kActive);
+  EXPECT_EQ(rig.controller->peer_flags_expired(), 1);
+  // Heard again: fresh, and it counts as ACTIVE once more.
+  rig.robot.set_peer(2, Status::kActive, rig.now_s);
+  rig.peers_live = true;
+  rig.tick();
+  EXPECT_EQ(rig.controller->peer_flags_expired(), 1);
+}
+
+// A silent WAITING peer cannot lure us into pushing alone.
+TEST(CooperativePush, ASilentWaitingPeerIsNotReady) {
+  Rig rig;
+  rig.peers_live = false;
+  rig.robot.set_peer(2, Status::kWaiting, -10.0);  // last heard 10 s ago
+  test::set_docked(rig.robot);
+  rig.set_goal_shift(kShiftAligned);
+  rig.start(BehaviorState::kReadyToPush);
+  rig.run_for(1.0);
+  EXPECT_EQ(rig.state(), BehaviorState::kCooperativePush);
+  EXPECT_FALSE(pushing(rig));
+  EXPECT_EQ(rig.controller->status(), Status::kWaiting);
+}
+
 TEST(AlignBox, LowerIdKeepsTheTurnWhenBothStartTogether) {
   Rig rig(2);
   start_aligning(rig, kShiftLarge);

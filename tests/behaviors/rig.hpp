@@ -36,6 +36,7 @@ struct Rig {
   double dt_s = 0.05;
   long ticks = 0;             ///< now_s = ticks · dt_s, without accumulated rounding
   bool observer_live = true;  ///< each tick gets a new Observer frame stamped now
+  bool peers_live = true;     ///< each tick re-stamps the peers' flags now (they repeat them)
 
   explicit Rig(int id = 1) : robot(id) {
     robot.set_frame(mock::solid_frame(kEyeW, kEyeH, grey()));
@@ -58,6 +59,7 @@ struct Rig {
       ++robot.observer().seq;
       robot.observer().stamp_s = now_s;
     }
+    if (peers_live) robot.refresh_peers(now_s);
     Robot r = robot.robot();
     controller->tick(now_s, r);
     ++ticks;

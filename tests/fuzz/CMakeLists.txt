@@ -2,7 +2,16 @@
 # -DCOOP_BUILD_FUZZERS=ON and every library instrumented, builds each fuzz_* target and runs it
 # on its seed corpus `corpus/<target>/` (and `<target>.dict` if present).
 # Add a fuzzer with one line: coop_add_fuzzer(fuzz_<thing> LIBS <libraries>) for fuzz_<thing>.cpp.
-if(NOT COOP_BUILD_FUZZERS OR COOP_ROBOT_ONLY)
+if(COOP_ROBOT_ONLY)
+  return()
+endif()
+
+# The property test beside the fuzzers: 1,000 random valid scenarios through the same
+# world-step-metrics path as fuzz_scenario (exercise.hpp). A minute or two under sanitizers.
+coop_add_test(property_tests SOURCES property_test.cpp
+              LIBS coop::scenario coop::world coop::observer)
+
+if(NOT COOP_BUILD_FUZZERS)
   return()
 endif()
 if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
@@ -24,7 +33,7 @@ function(coop_add_fuzzer name)
   set_property(GLOBAL APPEND PROPERTY coop_fuzzers ${name})
 endfunction()
 
-coop_add_fuzzer(fuzz_scenario LIBS coop::scenario)
+coop_add_fuzzer(fuzz_scenario LIBS coop::scenario coop::world coop::observer)
 coop_add_fuzzer(fuzz_datagram LIBS coop::net)
 
 # The list tools/fuzz.sh runs: one "name path" line per fuzzer.

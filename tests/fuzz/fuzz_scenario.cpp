@@ -1,12 +1,15 @@
-// libFuzzer target for the scenario loader. Any input must load or raise ScenarioError; any
-// other exception, a crash, a leak or a sanitizer report is a finding. An input whose first line
-// starts with "--set " also exercises parse_override and the override path.
+// libFuzzer target for the scenario loader and what follows it. Any input must load or raise
+// ScenarioError; a scenario that loads must then build its world, step one simulated second and
+// evaluate the metrics (exercise.hpp). Any other exception, a crash, a leak, a timeout or a
+// sanitizer report is a finding, fixed in validation. An input whose first line starts with
+// "--set " also exercises parse_override and the override path.
 #include <cstddef>
 #include <cstdint>
 #include <string>
 #include <vector>
 
 #include "coop/sim/scenario_loader.hpp"
+#include "exercise.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   std::string text(reinterpret_cast<const char*>(data), size);
@@ -17,7 +20,9 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
       overrides.push_back(coop::sim::parse_override(text.substr(6, end - 6)));
       text = end == std::string::npos ? std::string() : text.substr(end + 1);
     }
-    coop::sim::load_scenario_text(text, "fuzz.yaml", overrides);
+    const coop::sim::Scenario scenario =
+        coop::sim::load_scenario_text(text, "fuzz.yaml", overrides);
+    coop::testing::exercise_scenario(scenario, 1.0);
   } catch (const coop::sim::ScenarioError&) {
     // Expected for bad input.
   }

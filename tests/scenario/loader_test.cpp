@@ -11,8 +11,8 @@ namespace {
 constexpr double kPi = 3.14159265358979323846;
 using testing::TempFiles;
 
-TEST(Loader, EmptyFileGivesTheStructDefaults) {
-  const Scenario s = load_scenario_text("", "empty.yaml");
+TEST(Loader, EmptyGroupGivesTheStructDefaults) {
+  const Scenario s = load_scenario_text("box:\n", "empty.yaml");
   const Scenario d;
   EXPECT_EQ(s.arena.width_m, d.arena.width_m);
   EXPECT_EQ(s.box.mass_kg, d.box.mass_kg);
@@ -157,7 +157,7 @@ TEST(Loader, OverridesApplyAfterMerging) {
   files.write("base.yaml", "box: {mass_kg: 0.3}\nrobots: [{id: 0}, {id: 1}]\n");
   const std::string top = files.write("top.yaml", "extends: base.yaml\nbox: {mass_kg: 0.4}\n");
   const Scenario s = load_scenario(
-      top, {parse_override("box.mass_kg=0.9"), parse_override("robots.1.pose.x_m=2.5"),
+      top, {parse_override("box.mass_kg=0.9"), parse_override("robots.1.pose={x_m: 2.5, y_m: 1}"),
             parse_override("behavior.d1d2_threshold_px = 21"),
             parse_override("experiment.stop={kind: robot_docked}"),
             parse_override("floor.colour=[9, 8, 7]")});

@@ -77,7 +77,8 @@ class Log {
 std::string describe(const coop::net::LinkStats& s) {
   std::ostringstream o;
   o << "recv " << s.received << " ok " << s.accepted << " malformed " << s.malformed << " badkey "
-    << s.unauthenticated << " replayed " << s.replayed << " ignored " << s.ignored;
+    << s.unauthenticated << " replayed " << s.replayed << " ignored " << s.ignored << " lost "
+    << s.lost;
   return o.str();
 }
 
@@ -110,6 +111,8 @@ int run(const coop::RobotFile& rf) {
     feed.accept_only_from(net::parse_endpoint(rf.observer_host + ":0").address);
   }
   net::NetPeerLink link(net::parse_endpoint(rf.peer_listen), peers, key, rf.robot_id, clock);
+  feed.set_faults(rf.link, rf.seed ^ 0x4F42u);  // distinct streams for the two readers
+  link.set_faults(rf.link, rf.seed ^ 0x5045u);
 
   khepera::KheperaConfig config;
   config.use_camera = rf.camera;

@@ -27,9 +27,10 @@ std::string strip_comment(const std::string& s) {
 
 bool known_top_key(const std::string& key) {
   static const char* const kKeys[] = {
-      "robot_id",      "key_file",   "observer_listen", "observer_host", "peer_listen",
-      "peers",         "log_file",   "tick_hz",         "duration_s",    "seed",
-      "initial_state", "marker_rgb", "camera",          "watchdog_s"};
+      "robot_id",       "key_file",     "observer_listen", "observer_host",      "peer_listen",
+      "peers",          "log_file",     "tick_hz",         "duration_s",         "seed",
+      "initial_state",  "marker_rgb",   "camera",          "watchdog_s",         "link_loss",
+      "link_duplicate", "link_reorder", "link_delay_s",    "link_reorder_hold_s"};
   for (const char* k : kKeys) {
     if (key == k) return true;
   }
@@ -129,9 +130,29 @@ class Parser {
     } else if (key == "watchdog_s") {
       rf.watchdog_s = number(key, v);
       if (rf.watchdog_s < 0.05 || rf.watchdog_s > 5.0) fail(key, "must be within [0.05, 5] s");
+    } else if (key.rfind("link_", 0) == 0) {
+      link_fault(rf.link, key, number(key, v));
     } else {
       fail(key, "unknown key");
     }
+  }
+
+  // The scenario's link.* keys (the same ranges as docs/scenarios.md), on what this robot receives.
+  void link_fault(LinkFaults& f, const std::string& key, double v) const {
+    const bool hold = key == "link_delay_s" || key == "link_reorder_hold_s";
+    const double hi = key == "link_loss" ? 0.95 : hold ? 10.0 : 1.0;
+    if (v < 0.0 || v > hi) {
+      fail(key, "must be within [0, " +
+                    std::string(key == "link_loss" ? "0.95"
+                                : hold             ? "10"
+                                                   : "1") +
+                    "]" + (hold ? " s" : ""));
+    }
+    if (key == "link_loss") f.loss = v;
+    if (key == "link_duplicate") f.duplicate = v;
+    if (key == "link_reorder") f.reorder = v;
+    if (key == "link_delay_s") f.delay_s = v;
+    if (key == "link_reorder_hold_s") f.reorder_hold_s = v;
   }
 
   RobotFile parse(const std::string& text) {

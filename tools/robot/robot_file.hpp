@@ -13,6 +13,7 @@
 
 #include "coop/behaviors/controller.hpp"
 #include "coop/behaviors/params.hpp"
+#include "coop/platform/link_faults.hpp"
 #include "coop/platform/types.hpp"
 
 namespace coop {
@@ -43,6 +44,9 @@ struct RobotFile {
   bool camera = true;      ///< false: no camera (bench tests)
   /// No control tick for this long → safe stop (a simulator on a busy PC may need more).
   double watchdog_s = 0.2;
+  /// Faults injected on what this robot receives (Observer points and peer flags), seeded by
+  /// `seed`: link_loss, link_duplicate, link_reorder, link_delay_s, link_reorder_hold_s.
+  LinkFaults link;
   BehaviorParams behavior;
 };
 

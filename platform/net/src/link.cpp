@@ -19,38 +19,57 @@ std::int64_t to_us(double s) {
   return static_cast<std::int64_t>(std::llround(s * 1e6));
 }
 
-// Drains every pending datagram, decodes and filters it; calls `use` with accepted messages.
-// Bounded so a flood cannot stall the control tick.
+// Decodes and filters one datagram; calls `use` with an accepted message.
 template <typename Use>
-void drain(UdpSocket& socket, const Key& key, ReplayFilter& filter, LinkStats& stats, double now_s,
-           PayloadType wanted, int own_id, const std::uint32_t* only_from, Use use) {
+void handle(const Datagram& d, const Key& key, ReplayFilter& filter, LinkStats& stats, double now_s,
+            PayloadType wanted, int own_id, const std::uint32_t* only_from, Use& use) {
+  if (only_from && d.from.address != *only_from) {
+    ++stats.ignored;
+    return;
+  }
+  Message m;
+  const DecodeResult r = d.bytes.size() > kMaxDatagramBytes
+                             ? DecodeResult::kMalformed
+                             : decode(d.bytes.data(), d.bytes.size(), key, &m);
+  if (r == DecodeResult::kMalformed) {
+    ++stats.malformed;
+  } else if (r == DecodeResult::kUnauthenticated) {
+    ++stats.unauthenticated;
+  } else if (m.type != wanted || static_cast<int>(m.sender_id) == own_id) {
+    ++stats.ignored;
+  } else if (!filter.accept(m.sender_id, m.session, m.seq, now_s)) {
+    ++stats.replayed;
+  } else {
+    ++stats.accepted;
+    use(m);
+  }
+}
+
+// Drains every pending datagram, decodes and filters it; calls `use` with accepted messages.
+// Bounded so a flood cannot stall the control tick. With faults, what the socket gave passes
+// through the faulty channel first (lost, duplicated, held back), as if the network did it.
+template <typename Use>
+void drain(UdpSocket& socket, FaultyChannel<Datagram>* faults, const Key& key, ReplayFilter& filter,
+           LinkStats& stats, double now_s, PayloadType wanted, int own_id,
+           const std::uint32_t* only_from, Use use) {
   std::uint8_t buf[kMaxDatagramBytes + 1];
+  Datagram d;
   for (int i = 0; i < 1024; ++i) {
-    Endpoint from;
-    const long n = socket.receive(buf, sizeof buf, &from);
-    if (n < 0) return;
+    const long n = socket.receive(buf, sizeof buf, &d.from);
+    if (n < 0) break;
     ++stats.received;
-    if (only_from && from.address != *only_from) {
-      ++stats.ignored;
-      continue;
-    }
-    Message m;
-    const std::size_t size = static_cast<std::size_t>(n);
-    const DecodeResult r =
-        size > kMaxDatagramBytes ? DecodeResult::kMalformed : decode(buf, size, key, &m);
-    if (r == DecodeResult::kMalformed) {
-      ++stats.malformed;
-    } else if (r == DecodeResult::kUnauthenticated) {
-      ++stats.unauthenticated;
-    } else if (m.type != wanted || static_cast<int>(m.sender_id) == own_id) {
-      ++stats.ignored;
-    } else if (!filter.accept(m.sender_id, m.session, m.seq, now_s)) {
-      ++stats.replayed;
+    d.bytes.assign(buf, buf + n);
+    if (faults) {
+      faults->push(d, now_s);
     } else {
-      ++stats.accepted;
-      use(m);
+      handle(d, key, filter, stats, now_s, wanted, own_id, only_from, use);
     }
   }
+  if (!faults) return;
+  faults->release(now_s, [&](const Datagram& due) {
+    handle(due, key, filter, stats, now_s, wanted, own_id, only_from, use);
+  });
+  stats.lost = faults->lost();
 }
 
 }  // namespace
@@ -80,11 +99,15 @@ NetObserverFeed::NetObserverFeed(const Endpoint& bind, const Key& key, Clock clo
 
 void NetObserverFeed::poll() {
   const double now_s = clock_();
-  drain(socket_, key_, filter_, stats_, now_s, PayloadType::kObserverPoints, -1,
+  drain(socket_, faults_.get(), key_, filter_, stats_, now_s, PayloadType::kObserverPoints, -1,
         filter_source_ ? &only_from_ : nullptr, [&](const Message& m) {
           latest_ = m.points;
           latest_.stamp_s = now_s - m.capture_age_us * 1e-6;
         });
+}
+
+void NetObserverFeed::set_faults(const LinkFaults& faults, std::uint64_t seed) {
+  faults_.reset(faults.active() ? new FaultyChannel<Datagram>(faults, seed) : nullptr);
 }
 
 ObserverPoints NetObserverFeed::latest() {
@@ -143,7 +166,10 @@ void NetPeerLink::publish(Status own) {
   m.send_time_us = to_us(now_s);
   m.status = own;
   const std::vector<std::uint8_t> bytes = encode(m, key_);
-  for (const Endpoint& to : peers_) socket_.send_to(to, bytes.data(), bytes.size());
+  for (const Endpoint& to : peers_) {
+    socket_.send_to(to, bytes.data(), bytes.size());
+    ++sent_;
+  }
   sent_once_ = true;
   last_sent_ = own;
   last_send_s_ = now_s;
@@ -151,14 +177,18 @@ void NetPeerLink::publish(Status own) {
 
 void NetPeerLink::poll() {
   const double now_s = clock_();
-  drain(socket_, key_, filter_, stats_, now_s, PayloadType::kStatus, own_id_, nullptr,
-        [&](const Message& m) {
+  drain(socket_, faults_.get(), key_, filter_, stats_, now_s, PayloadType::kStatus, own_id_,
+        nullptr, [&](const Message& m) {
           PeerStatus p;
           p.robot_id = m.sender_id;
           p.status = m.status;
           p.stamp_s = now_s;
           heard_[p.robot_id] = p;
         });
+}
+
+void NetPeerLink::set_faults(const LinkFaults& faults, std::uint64_t seed) {
+  faults_.reset(faults.active() ? new FaultyChannel<Datagram>(faults, seed) : nullptr);
 }
 
 std::vector<PeerStatus> NetPeerLink::peers() {
@@ -186,6 +216,13 @@ LoopbackNetwork::LoopbackNetwork(const std::vector<int>& robot_ids, Clock clock,
       if (a.first != b.first) a.second->add_peer(b.second->local_endpoint());
     }
   }
+}
+
+void LoopbackNetwork::set_faults(const LinkFaults& faults, std::uint64_t seed) {
+  // One stream per reader, so adding a robot does not change another's losses.
+  FaultRng streams(seed);
+  for (auto& f : feeds_) f.second->set_faults(faults, streams.next());
+  for (auto& l : links_) l.second->set_faults(faults, streams.next());
 }
 
 NetObserverFeed& LoopbackNetwork::observer_feed(int robot_id) {

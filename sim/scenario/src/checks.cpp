@@ -4,6 +4,8 @@
 #include <string>
 
 #include "coop/scenario/camera_model.hpp"
+#include "coop/scenario/clearance.hpp"
+#include "coop/scenario/key_ranges.hpp"
 #include "decode.hpp"
 #include "reader.hpp"
 
@@ -72,11 +74,126 @@ struct Checker {
     }
   }
 
+  // Everything runs on physics steps: nothing can be due more often than a step.
+  std::string cm(double m) const { return fmt(100.0 * m) + " cm"; }
+
+  // "inside the wall (clearance 5 cm, distance 4.8 cm)"
+  void too_close(const std::string& key_path, const std::string& what, double need,
+                 double distance) const {
+    error(key_path,
+          what + " (clearance " + cm(need) + ", distance " + cm(std::max(0.0, distance)) + ")");
+  }
+
+  bool given(std::initializer_list<const char*> path) const {
+    const Node* n = &root;
+    for (const char* key : path) {
+      if (!n->is_map() || !(n = n->find(key))) return false;
+    }
+    return true;
+  }
+
+  static const char* wall_words(double d) {
+    return d <= 0.0 ? "inside the wall" : "too near the wall";
+  }
+
+  // Poses written by hand (not drawn per trial, not docked) are checked here, where the file's
+  // line is known; the trial's placement applies the same rules (placement_conflict).
+  void hand_placed() const {
+    const Randomisation& r = s.experiment.randomise;
+    const double clear = r.min_clearance_m;
+    // A pose nobody wrote is the struct's (0, 0): a base file's, not a placement.
+    const bool box_fixed = given({"box", "pose"}) && !r.box_x && !r.box_y && !r.box_theta;
+    const bool goal_fixed = given({"goal", "pose"}) && !r.goal_x && !r.goal_y;
+    const bool robots_fixed =
+        !r.dock_robots_behind_box && !r.robot_x && !r.robot_y && !r.robot_theta;
+    const Quad box = rect_corners(s.box.pose, s.box.length_m, s.box.width_m);
+    const Quad goal = rect_corners(s.goal.pose, s.goal.size_x_m, s.goal.size_y_m);
+    if (box_fixed) {
+      const double d = quad_wall_clearance(box, s.arena);
+      if (d < clear) too_close("box.pose", wall_words(d), clear, d);
+    }
+    if (goal_fixed) {
+      const double d = quad_wall_clearance(goal, s.arena);
+      if (d < 0.0) too_close("goal.pose", "through the wall", 0.0, d);
+    }
+    if (box_fixed && goal_fixed) {
+      const double d = quad_quad_distance(box, goal);
+      if (d < clear) too_close("goal.pose", d <= 0.0 ? "on the box" : "too near the box", clear, d);
+    }
+    if (!robots_fixed) return;
+    const double radius = s.robot_model.body_radius_m;
+    const Node* list = root.find("robots");
+    const auto robot_given = [&](std::size_t i) {
+      return list && list->is_seq() && i < list->children.size() &&
+             list->children[i].find("pose") != nullptr;
+    };
+    for (std::size_t i = 0; i < s.robots.size(); ++i) {
+      if (!robot_given(i)) continue;
+      const std::string key = "robots." + std::to_string(i) + ".pose";
+      const Vec2 c{s.robots[i].pose.x, s.robots[i].pose.y};
+      double d = circle_wall_clearance(c, radius, s.arena);
+      if (d < clear) too_close(key, wall_words(d), clear, d);
+      if (goal_fixed && (d = circle_quad_distance(c, radius, goal)) < clear) {
+        too_close(key, d <= 0.0 ? "on the goal" : "too near the goal", clear, d);
+      }
+      // A robot may stand against the box by hand (docked, as A–D start), never inside it.
+      if (box_fixed && (d = circle_quad_distance(c, radius, box)) <= 0.0) {
+        too_close(key, "inside the box", 0.0, d);
+      }
+      for (std::size_t j = 0; j < i; ++j) {
+        if (!robot_given(j)) continue;
+        d = circle_circle_distance(c, radius, Vec2{s.robots[j].pose.x, s.robots[j].pose.y}, radius);
+        if (d < clear) {
+          too_close(
+              key, std::string(d <= 0.0 ? "overlaps" : "too near") + " robots." + std::to_string(j),
+              clear, d);
+        }
+      }
+    }
+  }
+
   void timing() const {
-    if (s.timing.control_hz > s.timing.physics_hz) {
-      error("timing.control_hz", "control rate " + fmt(s.timing.control_hz) +
-                                     " Hz exceeds the physics rate " + fmt(s.timing.physics_hz) +
-                                     " Hz");
+    const double physics = s.timing.physics_hz;
+    const std::pair<const char*, double> rates[] = {{"timing.control_hz", s.timing.control_hz},
+                                                    {"observer.rate_hz", s.observer.rate_hz},
+                                                    {"overhead.rate_hz", s.overhead.rate_hz},
+                                                    {"eye.rate_hz", s.eye.rate_hz}};
+    for (const auto& [key, hz] : rates) {
+      if (hz > physics) {
+        error(key, "rate " + fmt(hz) + " Hz exceeds the physics rate " + fmt(physics) +
+                       " Hz (timing.physics_hz)");
+      }
+    }
+    if (s.experiment.metrics_sample_s < 1.0 / physics) {
+      error("experiment.metrics_sample_s", "sample period " + fmt(s.experiment.metrics_sample_s) +
+                                               " s is shorter than one physics step (" +
+                                               fmt(1.0 / physics) + " s)");
+    }
+  }
+
+  void image_sizes() const {
+    const Intrinsics& in = s.overhead.intrinsics;
+    if (static_cast<long>(in.width_px) * in.height_px > kMaxOverheadPixels) {
+      error("overhead.intrinsics.width_px",
+            std::to_string(in.width_px) + " × " + std::to_string(in.height_px) +
+                " px is more than 3840 × 2160 (4K UHD): its frame buffers would take over 200 MB");
+    }
+    if (static_cast<long>(s.eye.width_px) * s.eye.height_px > kMaxEyePixels) {
+      error("eye.width_px", std::to_string(s.eye.width_px) + " × " +
+                                std::to_string(s.eye.height_px) +
+                                " px is more than 1280 × 960, rendered per robot every eye frame");
+    }
+  }
+
+  void robots_present() const {
+    const Node* list = root.find("robots");
+    if (list && list->is_seq() && list->children.empty()) {
+      error("robots", "an empty list: every experiment needs at least one robot");
+    }
+    if (s.robots.size() > kMaxRobots) {
+      error("robots", std::to_string(s.robots.size()) + " robots: at most " +
+                          std::to_string(kMaxRobots) +
+                          " (each polls every peer, and the Observer tells them apart by colour)");
     }
   }
 
@@ -174,7 +291,10 @@ struct Checker {
 void check_scenario(const Scenario& scenario, const Node& root) {
   const Checker check{scenario, root};
   check.placement();
+  check.hand_placed();
   check.timing();
+  check.image_sizes();
+  check.robots_present();
   check.intrinsics();
   check.distortion();
   check.overhead_view();

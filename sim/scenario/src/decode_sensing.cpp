@@ -51,25 +51,21 @@ void default_camera_pose(const ArenaConfig& arena, bool has_position, bool has_l
   cam.position = Vec3{cam.look_at.x, cam.look_at.y, cam.look_at.z + 1.1 * height + 0.01};
 }
 
-const Bounds kResolution = Bounds::closed(1, 16384, "px");
-const Bounds kFovDeg = Bounds::open(1.0, 179.0, "deg");
-
 void read_intrinsics(MapReader& parent, Intrinsics& in) {
   MapReader r(or_empty(parent.take("intrinsics")), parent.child_path("intrinsics"));
-  r.integer("width_px", in.width_px, kResolution);
-  r.integer("height_px", in.height_px, kResolution);
-  r.angle_deg("hfov_deg", in.hfov_rad, kFovDeg);
-  r.number("fx_px", in.fx_px, Bounds::non_negative("px"));
-  r.number("fy_px", in.fy_px, Bounds::non_negative("px"));
-  r.number("cx_px", in.cx_px, Bounds::any());
-  r.number("cy_px", in.cy_px, Bounds::any());
+  r.integer("width_px", in.width_px);
+  r.integer("height_px", in.height_px);
+  r.angle_deg("hfov_deg", in.hfov_rad);
+  r.number("fx_px", in.fx_px);
+  r.number("fy_px", in.fy_px);
+  r.number("cx_px", in.cx_px);
+  r.number("cy_px", in.cy_px);
   MapReader d(or_empty(r.take("distortion")), r.child_path("distortion"));
-  const Bounds coefficient = Bounds::closed(-100.0, 100.0);
-  d.number("k1", in.distortion.k1, coefficient);
-  d.number("k2", in.distortion.k2, coefficient);
-  d.number("p1", in.distortion.p1, Bounds::closed(-1.0, 1.0));
-  d.number("p2", in.distortion.p2, Bounds::closed(-1.0, 1.0));
-  d.number("k3", in.distortion.k3, coefficient);
+  d.number("k1", in.distortion.k1);
+  d.number("k2", in.distortion.k2);
+  d.number("p1", in.distortion.p1);
+  d.number("p2", in.distortion.p2);
+  d.number("k3", in.distortion.k3);
   d.finish();
   r.finish();
 }
@@ -80,35 +76,34 @@ void read_overhead(MapReader& top, const ArenaConfig& arena, OverheadCameraConfi
   const bool has_look_at = read_vec3(r, "look_at", cam.look_at);
   read_intrinsics(r, cam.intrinsics);
   default_camera_pose(arena, has_position, has_look_at, cam);
-  r.number("noise_sd", cam.noise_sd, Bounds::closed(0.0, 255.0));
-  r.number("blur_sigma_px", cam.blur_sigma_px, Bounds::closed(0.0, 100.0, "px"));
-  r.number("rate_hz", cam.rate_hz, Bounds::open(0.0, 1000.0, "Hz"));
+  r.number("noise_sd", cam.noise_sd);
+  r.number("blur_sigma_px", cam.blur_sigma_px);
+  r.number("rate_hz", cam.rate_hz);
   r.finish();
 }
 
 void read_eye(MapReader& top, EyeCameraConfig& eye) {
   MapReader r(or_empty(top.take("eye")), "eye");
-  r.integer("width_px", eye.width_px, kResolution);
-  r.integer("height_px", eye.height_px, kResolution);
-  r.angle_deg("hfov_deg", eye.hfov_rad, kFovDeg);
+  r.integer("width_px", eye.width_px);
+  r.integer("height_px", eye.height_px);
+  r.angle_deg("hfov_deg", eye.hfov_rad);
   int lens = static_cast<int>(eye.lens);
   r.choice("lens", {"pinhole", "equisolid"}, lens);
   eye.lens = static_cast<EyeLens>(lens);
-  r.number("height_m", eye.height_m, Bounds::non_negative("m"));
-  r.number("near_m", eye.near_m, Bounds::open(0.0, 1.0, "m"));
-  r.number("rate_hz", eye.rate_hz, Bounds::open(0.0, 1000.0, "Hz"));
+  r.number("height_m", eye.height_m);
+  r.number("near_m", eye.near_m);
+  r.number("rate_hz", eye.rate_hz);
   r.finish();
 }
 
 void read_hsv(const Node& node, const std::string& path, HsvRange& hsv) {
   MapReader r(node, path);
-  const Bounds hue = Bounds::closed(0, 180), sv = Bounds::closed(0, 255);
-  r.integer("h_min", hsv.h_min, hue);
-  r.integer("h_max", hsv.h_max, hue);
-  r.integer("s_min", hsv.s_min, sv);
-  r.integer("s_max", hsv.s_max, sv);
-  r.integer("v_min", hsv.v_min, sv);
-  r.integer("v_max", hsv.v_max, sv);
+  r.integer("h_min", hsv.h_min);
+  r.integer("h_max", hsv.h_max);
+  r.integer("s_min", hsv.s_min);
+  r.integer("s_max", hsv.s_max);
+  r.integer("v_min", hsv.v_min);
+  r.integer("v_max", hsv.v_max);
   r.finish();
   // Hue may wrap (h_min > h_max spans red); saturation and value may not.
   if (hsv.s_min > hsv.s_max) fail(locate(node, "s_min"), path + ".s_min", "s_min exceeds s_max");
@@ -129,14 +124,14 @@ void read_observer(MapReader& top, ObserverConfig& obs) {
       id_node.kind = Node::Kind::kScalar;
       id_node.scalar = entry.key;
       id_node.where = entry.key_where;
-      const int id = to_integer(id_node, path, Bounds::closed(0, 1000000));
+      const int id = to_integer(id_node, path, table_bounds(path));
       HsvRange hsv;
       read_hsv(entry, path, hsv);
       obs.robot_colours.emplace_back(id, hsv);
     }
   }
-  r.number("min_blob_area_px", obs.min_blob_area_px, Bounds::non_negative("px²"));
-  r.number("rate_hz", obs.rate_hz, Bounds::open(0.0, 1000.0, "Hz"));
+  r.number("min_blob_area_px", obs.min_blob_area_px);
+  r.number("rate_hz", obs.rate_hz);
   r.boolean("use_network", obs.use_network);
   r.finish();
 }
@@ -166,15 +161,14 @@ void read_behavior(MapReader& top, BehaviorParams& params) {
 }
 
 /// Reads a range [min, max] (each within `bounds`, then scaled); false if the key is absent.
-bool read_range_value(MapReader& parent, const std::string& key, Range& out, const Bounds& bounds,
-                      double scale = 1.0) {
+bool read_range_value(MapReader& parent, const std::string& key, Range& out, double scale = 1.0) {
   const Node* n = parent.take(key);
   if (!n || n->is_null()) return false;
   const std::string path = parent.child_path(key);
   if (!n->is_seq() || n->children.size() != 2) fail(n->where, path, "expected a range [min, max]");
   Range range;
-  range.min = to_number(n->children[0], path + ".0", bounds) * scale;
-  range.max = to_number(n->children[1], path + ".1", bounds) * scale;
+  range.min = to_number(n->children[0], path + ".0", table_bounds(path + ".0")) * scale;
+  range.max = to_number(n->children[1], path + ".1", table_bounds(path + ".1")) * scale;
   if (range.min > range.max) fail(n->where, path, "min exceeds max");
   out = range;
   return true;
@@ -183,33 +177,33 @@ bool read_range_value(MapReader& parent, const std::string& key, Range& out, con
 void read_range(MapReader& parent, const std::string& key, std::optional<Range>& out,
                 double scale) {
   Range range;
-  if (read_range_value(parent, key, range, Bounds::any(), scale)) out = range;
+  if (read_range_value(parent, key, range, scale)) out = range;
 }
 
 void read_floor_randomisation(MapReader& parent, FloorRandomisation& f) {
   MapReader r(or_empty(parent.take("floor")), parent.child_path("floor"));
-  r.integer("patches", f.patches, Bounds::closed(0, 1000));
-  read_range_value(r, "patch_size_m", f.patch_size_m, Bounds::positive("m"));
-  read_range_value(r, "patch_mu", f.patch_mu, Bounds::closed(0.0, 10.0));
-  r.integer("bumps", f.bumps, Bounds::closed(0, 1000));
-  r.number("bump_radius_m", f.bump_radius_m, Bounds::positive("m"));
-  read_range_value(r, "bump_hold_force_n", f.bump_hold_force_n, Bounds::non_negative("N"));
+  r.integer("patches", f.patches);
+  read_range_value(r, "patch_size_m", f.patch_size_m);
+  read_range_value(r, "patch_mu", f.patch_mu);
+  r.integer("bumps", f.bumps);
+  r.number("bump_radius_m", f.bump_radius_m);
+  read_range_value(r, "bump_hold_force_n", f.bump_hold_force_n);
   r.finish();
 }
 
 void read_experiment(MapReader& top, ExperimentConfig& exp) {
   MapReader r(or_empty(top.take("experiment")), "experiment");
   r.text("name", exp.name);
-  r.integer("trials", exp.trials, Bounds::closed(1, 100000));
+  r.integer("trials", exp.trials);
   r.unsigned64("seed", exp.seed);
-  r.number("time_limit_s", exp.time_limit_s, Bounds::positive("s"));
-  r.number("metrics_sample_s", exp.metrics_sample_s, Bounds::positive("s"));
+  r.number("time_limit_s", exp.time_limit_s);
+  r.number("metrics_sample_s", exp.metrics_sample_s);
 
   MapReader s(or_empty(r.take("stop")), "experiment.stop");
   int kind = static_cast<int>(exp.stop.kind);
   s.choice("kind", {"box_touches_goal", "centroid_within_px", "robot_docked"}, kind);
   exp.stop.kind = static_cast<StopKind>(kind);
-  s.number("within_px", exp.stop.within_px, Bounds::positive("px"));
+  s.number("within_px", exp.stop.within_px);
   s.boolean("or_touches", exp.stop.or_touches);
   s.finish();
 
@@ -225,7 +219,7 @@ void read_experiment(MapReader& top, ExperimentConfig& exp) {
   read_range(d, "robot_y_m", rnd.robot_y, 1.0);
   read_range(d, "robot_theta_deg", rnd.robot_theta, deg);
   d.boolean("dock_robots_behind_box", rnd.dock_robots_behind_box);
-  d.number("min_clearance_m", rnd.min_clearance_m, Bounds::non_negative("m"));
+  d.number("min_clearance_m", rnd.min_clearance_m);
   read_floor_randomisation(d, rnd.floor);
   d.finish();
   r.finish();
@@ -233,8 +227,18 @@ void read_experiment(MapReader& top, ExperimentConfig& exp) {
 
 void read_timing(MapReader& top, TimingConfig& timing) {
   MapReader r(or_empty(top.take("timing")), "timing");
-  r.number("physics_hz", timing.physics_hz, Bounds::open(0.0, 100000.0, "Hz"));
-  r.number("control_hz", timing.control_hz, Bounds::open(0.0, 100000.0, "Hz"));
+  r.number("physics_hz", timing.physics_hz);
+  r.number("control_hz", timing.control_hz);
+  r.finish();
+}
+
+void read_link(MapReader& top, LinkFaults& link) {
+  MapReader r(or_empty(top.take("link")), "link");
+  r.number("loss", link.loss);
+  r.number("duplicate", link.duplicate);
+  r.number("reorder", link.reorder);
+  r.number("delay_s", link.delay_s);
+  r.number("reorder_hold_s", link.reorder_hold_s);
   r.finish();
 }
 
@@ -248,13 +252,14 @@ void decode_sensing(const Node& root, Scenario& out) {
   read_behavior(top, out.behavior);
   read_experiment(top, out.experiment);
   read_timing(top, out.timing);
+  read_link(top, out.link);
 }
 
 Scenario decode_scenario(const Node& root) {
   // Unknown top-level groups first: a misspelt group would otherwise silently take defaults.
   MapReader top(root, "");
   for (const char* group : {"arena", "floor", "box", "goal", "robot_model", "robots", "overhead",
-                            "eye", "observer", "behavior", "experiment", "timing"}) {
+                            "eye", "observer", "behavior", "experiment", "timing", "link"}) {
     top.take(group);
   }
   top.finish();

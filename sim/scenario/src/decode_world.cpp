@@ -14,7 +14,7 @@ void read_pose(MapReader& parent, const std::string& key, Pose2& pose) {
   MapReader r(or_empty(parent.take(key)), parent.child_path(key));
   r.number("x_m", pose.x);
   r.number("y_m", pose.y);
-  r.angle_deg("theta_deg", pose.theta, Bounds::closed(-3600, 3600, "deg"));
+  r.angle_deg("theta_deg", pose.theta);
   r.finish();
 }
 
@@ -28,10 +28,10 @@ void read_point(MapReader& parent, const std::string& key, Vec2& point) {
 void read_arena(MapReader& top, ArenaConfig& arena) {
   MapReader r(or_empty(top.take("arena")), "arena");
   r.text("name", arena.name);
-  r.number("width_m", arena.width_m, Bounds::open(0.0, 1000.0, "m"));
-  r.number("length_m", arena.length_m, Bounds::open(0.0, 1000.0, "m"));
+  r.number("width_m", arena.width_m);
+  r.number("length_m", arena.length_m);
   r.boolean("walls", arena.walls);
-  r.number("wall_height_m", arena.wall_height_m, Bounds::positive("m"));
+  r.number("wall_height_m", arena.wall_height_m);
   r.finish();
 }
 
@@ -54,8 +54,8 @@ void read_list(MapReader& parent, const std::string& key, std::vector<T>& out, R
 
 void read_floor(MapReader& top, FloorConfig& floor) {
   MapReader r(or_empty(top.take("floor")), "floor");
-  r.number("box_mu", floor.box_mu, Bounds::closed(0.0, 10.0));
-  r.number("robot_mu", floor.robot_mu, Bounds::closed(0.0, 10.0));
+  r.number("box_mu", floor.box_mu);
+  r.number("robot_mu", floor.robot_mu);
   r.colour("colour", floor.colour);
   read_list(r, "patches", floor.patches, [](MapReader& p, FrictionPatch& patch, int) {
     MapReader a(or_empty(p.take("area")), p.child_path("area"));
@@ -64,12 +64,12 @@ void read_floor(MapReader& top, FloorConfig& floor) {
     a.number("x_max_m", patch.area.x_max);
     a.number("y_max_m", patch.area.y_max);
     a.finish();
-    p.number("mu", patch.mu, Bounds::closed(0.0, 10.0));
+    p.number("mu", patch.mu);
   });
   read_list(r, "bumps", floor.bumps, [](MapReader& b, Bump& bump, int) {
     read_point(b, "centre", bump.centre);
-    b.number("radius_m", bump.radius_m, Bounds::positive("m"));
-    b.number("hold_force_n", bump.hold_force_n, Bounds::non_negative("N"));
+    b.number("radius_m", bump.radius_m);
+    b.number("hold_force_n", bump.hold_force_n);
   });
   r.finish();
 }
@@ -79,8 +79,8 @@ void read_markers(MapReader& box, MarkerConfig& markers) {
   int kind = static_cast<int>(markers.kind);
   r.choice("kind", {"patch", "cube"}, kind);
   markers.kind = static_cast<MarkerKind>(kind);
-  r.number("size_m", markers.size_m, Bounds::positive("m"));
-  r.number("inset_m", markers.inset_m, Bounds::non_negative("m"));
+  r.number("size_m", markers.size_m);
+  r.number("inset_m", markers.inset_m);
   r.boolean("on_top", markers.on_top);
   r.boolean("on_sides", markers.on_sides);
   r.colour("colour", markers.colour);
@@ -89,12 +89,12 @@ void read_markers(MapReader& box, MarkerConfig& markers) {
 
 void read_box(MapReader& top, BoxConfig& box) {
   MapReader r(or_empty(top.take("box")), "box");
-  r.number("length_m", box.length_m, Bounds::positive("m"));
-  r.number("width_m", box.width_m, Bounds::positive("m"));
-  r.number("height_m", box.height_m, Bounds::positive("m"));
-  r.number("mass_kg", box.mass_kg, Bounds::positive("kg"));
+  r.number("length_m", box.length_m);
+  r.number("width_m", box.width_m);
+  r.number("height_m", box.height_m);
+  r.number("mass_kg", box.mass_kg);
   read_pose(r, "pose", box.pose);
-  r.number("robot_contact_mu", box.robot_contact_mu, Bounds::closed(0.0, 10.0));
+  r.number("robot_contact_mu", box.robot_contact_mu);
   read_markers(r, box.markers);
   r.colour("colour", box.colour);
   r.finish();
@@ -102,9 +102,9 @@ void read_box(MapReader& top, BoxConfig& box) {
 
 void read_goal(MapReader& top, GoalConfig& goal) {
   MapReader r(or_empty(top.take("goal")), "goal");
-  r.number("size_x_m", goal.size_x_m, Bounds::positive("m"));
-  r.number("size_y_m", goal.size_y_m, Bounds::positive("m"));
-  r.number("height_m", goal.height_m, Bounds::positive("m"));
+  r.number("size_x_m", goal.size_x_m);
+  r.number("size_y_m", goal.size_y_m);
+  r.number("height_m", goal.height_m);
   read_pose(r, "pose", goal.pose);
   r.colour("colour", goal.colour);
   r.boolean("solid", goal.solid);
@@ -113,26 +113,26 @@ void read_goal(MapReader& top, GoalConfig& goal) {
 
 void read_robot_model(MapReader& top, RobotModel& m) {
   MapReader r(or_empty(top.take("robot_model")), "robot_model");
-  r.number("body_radius_m", m.body_radius_m, Bounds::positive("m"));
-  r.number("body_height_m", m.body_height_m, Bounds::positive("m"));
-  r.number("mass_kg", m.mass_kg, Bounds::positive("kg"));
-  r.number("wheel_base_m", m.wheel_base_m, Bounds::positive("m"));
-  r.number("wheel_radius_m", m.wheel_radius_m, Bounds::positive("m"));
-  r.number("max_drive_force_n", m.max_drive_force_n, Bounds::positive("N"));
-  r.number("accel_limit_mps2", m.accel_limit_mps2, Bounds::positive("m/s²"));
-  r.number("wheel_speed_noise_frac", m.wheel_speed_noise_frac, Bounds::closed(0.0, 1.0));
-  r.number("wheel_speed_noise_tau_s", m.wheel_speed_noise_tau_s, Bounds::closed(0.01, 600.0, "s"));
-  r.number("ir_noise_sd", m.ir_noise_sd, Bounds::closed(0.0, 1023.0, "IR units"));
-  r.number("ir_ring_radius_m", m.ir_ring_radius_m, Bounds::positive("m"));
-  r.number("ir_height_m", m.ir_height_m, Bounds::non_negative("m"));
-  r.angle_deg("ir_cone_half_angle_deg", m.ir_cone_half_angle_rad, Bounds::open(0.0, 90.0, "deg"));
+  r.number("body_radius_m", m.body_radius_m);
+  r.number("body_height_m", m.body_height_m);
+  r.number("mass_kg", m.mass_kg);
+  r.number("wheel_base_m", m.wheel_base_m);
+  r.number("wheel_radius_m", m.wheel_radius_m);
+  r.number("max_drive_force_n", m.max_drive_force_n);
+  r.number("accel_limit_mps2", m.accel_limit_mps2);
+  r.number("wheel_speed_noise_frac", m.wheel_speed_noise_frac);
+  r.number("wheel_speed_noise_tau_s", m.wheel_speed_noise_tau_s);
+  r.number("ir_noise_sd", m.ir_noise_sd);
+  r.number("ir_ring_radius_m", m.ir_ring_radius_m);
+  r.number("ir_height_m", m.ir_height_m);
+  r.angle_deg("ir_cone_half_angle_deg", m.ir_cone_half_angle_rad);
   r.finish();
 }
 
 void read_robots(MapReader& top, std::vector<RobotConfig>& robots) {
   read_list(top, "robots", robots, [](MapReader& r, RobotConfig& robot, int index) {
     robot.id = index;
-    r.integer("id", robot.id, Bounds::closed(0, 1000000));
+    r.integer("id", robot.id);
     read_pose(r, "pose", robot.pose);
     r.colour("top_led", robot.top_led);
   });

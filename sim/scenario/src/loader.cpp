@@ -89,6 +89,10 @@ Scenario finish(Node doc, const fs::path& dir, const std::string& name,
   std::vector<std::string> chain = chain_start;
   Node root = resolve_extends(std::move(doc), dir, chain);
   for (const Override& o : overrides) detail::apply_override(root, o.key_path, o.value);
+  if (root.children.empty()) {
+    throw ScenarioError(name, 0, 0, "",
+                        "the scenario is empty: no keys at all (an empty file, or only comments)");
+  }
   Scenario scenario = detail::decode_scenario(root);
   detail::check_scenario(scenario, root);
   scenario.source_file = name;

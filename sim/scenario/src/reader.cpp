@@ -5,6 +5,9 @@
 #include <cmath>
 #include <sstream>
 
+#include <stdexcept>
+
+#include "coop/scenario/key_ranges.hpp"
 #include "coop/sim/scenario_loader.hpp"
 
 namespace coop::sim::detail {
@@ -90,6 +93,13 @@ std::string nearest(const std::string& word, const std::vector<std::string>& kno
   return best;
 }
 
+Bounds table_bounds(const std::string& key_path) {
+  const KeyRange* r = find_key_range(key_path);
+  if (!r)
+    throw std::logic_error(key_path + ": numeric scenario key without a row in the range table");
+  return Bounds{r->lo, r->hi, r->lo_open, r->hi_open, r->unit};
+}
+
 double to_number(const Node& node, const std::string& path, const Bounds& bounds) {
   if (!node.is_scalar()) wrong_type(node, path, "a number");
   std::string text = node.scalar;
@@ -136,16 +146,22 @@ const Node* MapReader::take(const std::string& key) {
   return node_.find(key);
 }
 
-void MapReader::number(const std::string& key, double& out, const Bounds& bounds) {
-  if (const Node* n = take(key)) out = to_number(*n, child_path(key), bounds);
+void MapReader::number(const std::string& key, double& out) {
+  const std::string path = child_path(key);
+  const Bounds bounds = table_bounds(path);
+  if (const Node* n = take(key)) out = to_number(*n, path, bounds);
 }
 
-void MapReader::angle_deg(const std::string& key, double& out_rad, const Bounds& bounds_deg) {
-  if (const Node* n = take(key)) out_rad = to_number(*n, child_path(key), bounds_deg) * kPi / 180.0;
+void MapReader::angle_deg(const std::string& key, double& out_rad) {
+  const std::string path = child_path(key);
+  const Bounds bounds = table_bounds(path);
+  if (const Node* n = take(key)) out_rad = to_number(*n, path, bounds) * kPi / 180.0;
 }
 
-void MapReader::integer(const std::string& key, int& out, const Bounds& bounds) {
-  if (const Node* n = take(key)) out = to_integer(*n, child_path(key), bounds);
+void MapReader::integer(const std::string& key, int& out) {
+  const std::string path = child_path(key);
+  const Bounds bounds = table_bounds(path);
+  if (const Node* n = take(key)) out = to_integer(*n, path, bounds);
 }
 
 void MapReader::unsigned64(const std::string& key, std::uint64_t& out) {

@@ -54,10 +54,11 @@ class MapReader {
   /// Marks `key` as known and returns its node, or nullptr if absent.
   const Node* take(const std::string& key);
 
-  void number(const std::string& key, double& out, const Bounds& bounds = Bounds::any());
-  /// Reads degrees, stores radians; bounds are in degrees.
-  void angle_deg(const std::string& key, double& out_rad, const Bounds& bounds_deg = Bounds::any());
-  void integer(const std::string& key, int& out, const Bounds& bounds = Bounds::any());
+  /// Numbers take their range from the key's row of scenario_key_ranges().
+  void number(const std::string& key, double& out);
+  /// Reads degrees, stores radians; the range is in degrees.
+  void angle_deg(const std::string& key, double& out_rad);
+  void integer(const std::string& key, int& out);
   void unsigned64(const std::string& key, std::uint64_t& out);
   void boolean(const std::string& key, bool& out);
   void text(const std::string& key, std::string& out);
@@ -73,6 +74,10 @@ class MapReader {
   std::string path_;
   std::vector<std::string> known_;
 };
+
+/// The bounds of `key_path`'s row in scenario_key_ranges(); throws std::logic_error if it has
+/// none (a numeric key added without its range is a programming error).
+Bounds table_bounds(const std::string& key_path);
 
 /// Scalar conversions with the error at the node.
 double to_number(const Node& node, const std::string& path, const Bounds& bounds);

@@ -2,6 +2,7 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include <algorithm>
 #include <cctype>
 #include <cstring>
 
@@ -164,6 +165,18 @@ Node parse_yaml(const std::string& text, const std::string& file) {
     doc = YAML::Load(text);
   } catch (const YAML::Exception& e) {
     const Where at = where_of(e.mark, file);
+    // yaml-cpp's words for a tab say nothing of tabs; a tab in the indentation is the usual cause.
+    int line = 1;
+    for (std::size_t start = 0; start < text.size() && line <= std::max(at.line, 1); ++line) {
+      const std::size_t end = std::min(text.find('\n', start), text.size());
+      const std::size_t lead = text.find_first_not_of(" \t", start);
+      const std::size_t tab = text.find('\t', start);
+      if (tab < std::min(lead, end)) {
+        throw ScenarioError(file, line, static_cast<int>(tab - start) + 1, "",
+                            "a tab in the indentation: YAML indents with spaces only");
+      }
+      start = end + 1;
+    }
     throw ScenarioError(file, at.line, at.column, "", "malformed YAML: " + e.msg);
   }
   Converter converter{file};

@@ -26,6 +26,7 @@ enum Stream : std::uint64_t {
   kWorld = 1,
   kRender = 2,
   kFloor = 3,
+  kLink = 4,
   kController = 16
 };
 

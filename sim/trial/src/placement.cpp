@@ -7,108 +7,24 @@
 #include <map>
 #include <sstream>
 
+#include "coop/scenario/clearance.hpp"
 #include "coop/trial/rng.hpp"
 
 namespace coop::trial {
 namespace {
 
+using sim::circle_circle_distance;
+using sim::circle_quad_distance;
+using sim::circle_wall_clearance;
 using sim::Pose2;
+using sim::Quad;
+using sim::quad_quad_distance;
+using sim::quad_wall_clearance;
+using sim::rect_corners;
 using sim::Vec2;
 
-// --- 2-D convex geometry: rectangles as 4-gons, robots as circles. ---
-
-using Quad = std::array<Vec2, 4>;
-
-Quad rect_corners(const Pose2& pose, double size_x, double size_y) {
-  const double c = std::cos(pose.theta), s = std::sin(pose.theta);
-  const double hx = size_x / 2, hy = size_y / 2;
-  Quad q;
-  const double sx[4] = {hx, -hx, -hx, hx};
-  const double sy[4] = {hy, hy, -hy, -hy};
-  for (int i = 0; i < 4; ++i)
-    q[i] = Vec2{pose.x + c * sx[i] - s * sy[i], pose.y + s * sx[i] + c * sy[i]};
-  return q;
-}
-
-double dot(Vec2 a, Vec2 b) {
-  return a.x * b.x + a.y * b.y;
-}
-Vec2 sub(Vec2 a, Vec2 b) {
-  return Vec2{a.x - b.x, a.y - b.y};
-}
-
-double point_segment_distance(Vec2 p, Vec2 a, Vec2 b) {
-  const Vec2 ab = sub(b, a), ap = sub(p, a);
-  const double len2 = dot(ab, ab);
-  const double t = len2 > 0 ? std::clamp(dot(ap, ab) / len2, 0.0, 1.0) : 0.0;
-  const Vec2 d{ap.x - t * ab.x, ap.y - t * ab.y};
-  return std::sqrt(dot(d, d));
-}
-
-bool point_in_quad(Vec2 p, const Quad& q) {
-  // Corners are in a consistent winding; inside if on the same side of every edge.
-  int sign = 0;
-  for (int i = 0; i < 4; ++i) {
-    const Vec2 a = q[i], b = q[(i + 1) % 4];
-    const double cross = (b.x - a.x) * (p.y - a.y) - (b.y - a.y) * (p.x - a.x);
-    const int s = cross > 0 ? 1 : (cross < 0 ? -1 : 0);
-    if (s == 0) continue;
-    if (sign == 0)
-      sign = s;
-    else if (s != sign)
-      return false;
-  }
-  return true;
-}
-
-// Signed-ish distance: 0 when overlapping, else the gap between the two shapes.
-double quad_quad_distance(const Quad& a, const Quad& b) {
-  for (const Vec2& p : a)
-    if (point_in_quad(p, b)) return 0.0;
-  for (const Vec2& p : b)
-    if (point_in_quad(p, a)) return 0.0;
-  double best = std::numeric_limits<double>::infinity();
-  for (int i = 0; i < 4; ++i)
-    for (int j = 0; j < 4; ++j) {
-      best = std::min(best, point_segment_distance(a[i], b[j], b[(j + 1) % 4]));
-      best = std::min(best, point_segment_distance(b[i], a[j], a[(j + 1) % 4]));
-    }
-  // Edges can cross with no corner inside (a thin box across another): check crossings.
-  for (int i = 0; i < 4; ++i)
-    for (int j = 0; j < 4; ++j) {
-      const Vec2 p = a[i], r = sub(a[(i + 1) % 4], p), q = b[j], s = sub(b[(j + 1) % 4], q);
-      const double den = r.x * s.y - r.y * s.x;
-      if (den == 0) continue;
-      const Vec2 qp = sub(q, p);
-      const double t = (qp.x * s.y - qp.y * s.x) / den, u = (qp.x * r.y - qp.y * r.x) / den;
-      if (t >= 0 && t <= 1 && u >= 0 && u <= 1) return 0.0;
-    }
-  return best;
-}
-
-double circle_quad_distance(Vec2 c, double radius, const Quad& q) {
-  if (point_in_quad(c, q)) return 0.0;
-  double best = std::numeric_limits<double>::infinity();
-  for (int i = 0; i < 4; ++i)
-    best = std::min(best, point_segment_distance(c, q[i], q[(i + 1) % 4]));
-  return std::max(0.0, best - radius);
-}
-
-double circle_circle_distance(Vec2 a, double ra, Vec2 b, double rb) {
-  const Vec2 d = sub(a, b);
-  return std::max(0.0, std::sqrt(dot(d, d)) - ra - rb);
-}
-
-// Distance from a shape's extreme extent to the arena walls (negative = outside).
-double quad_wall_clearance(const Quad& q, const sim::ArenaConfig& arena) {
-  double best = std::numeric_limits<double>::infinity();
-  for (const Vec2& p : q)
-    best = std::min({best, p.x, p.y, arena.width_m - p.x, arena.length_m - p.y});
-  return best;
-}
-
-double circle_wall_clearance(Vec2 c, double r, const sim::ArenaConfig& arena) {
-  return std::min({c.x, c.y, arena.width_m - c.x, arena.length_m - c.y}) - r;
+const char* docked_note(bool docked) {
+  return docked ? "robots docked behind the box; " : "";
 }
 
 double draw(Rng& rng, const std::optional<sim::Range>& range, double fixed) {
@@ -143,8 +59,10 @@ std::vector<Pose2> docked_robot_poses(const sim::Scenario& scenario, const Pose2
 }
 
 std::string placement_conflict(const sim::Scenario& sc, const Placement& p) {
-  const double clear = sc.experiment.randomise.min_clearance_m;
+  const sim::Randomisation& rz = sc.experiment.randomise;
+  const double clear = rz.min_clearance_m;
   const double r = sc.robot_model.body_radius_m;
+  const bool robots_drawn = rz.robot_x || rz.robot_y || rz.robot_theta;
   const Quad box = rect_corners(p.box, sc.box.length_m, sc.box.width_m);
   const Quad goal = rect_corners(p.goal, sc.goal.size_x_m, sc.goal.size_y_m);
   if (quad_wall_clearance(box, sc.arena) < clear) return "box–wall";
@@ -157,7 +75,9 @@ std::string placement_conflict(const sim::Scenario& sc, const Placement& p) {
     const double robot_clear = p.docked ? 0.0 : clear;
     if (circle_wall_clearance(c, r, sc.arena) < robot_clear) return name + "–wall";
     if (circle_quad_distance(c, r, goal) < robot_clear) return name + "–goal";
-    if (!p.docked && circle_quad_distance(c, r, box) < clear) return name + "–box";
+    // A robot placed by hand may stand against the box (as the loader allows), never in it.
+    if (!p.docked && circle_quad_distance(c, r, box) < (robots_drawn ? clear : 1e-9))
+      return name + "–box";
     if (p.docked && circle_quad_distance(c, r, box) < kDockGapM / 2) return name + "–box";
     for (std::size_t j = 0; j < i; ++j)
       if (circle_circle_distance(c, r, Vec2{p.robots[j].x, p.robots[j].y}, r) < robot_clear)
@@ -192,9 +112,18 @@ Placement draw_placement(const sim::Scenario& sc, std::uint64_t seed) {
     ++conflicts[conflict];
   }
   std::ostringstream msg;
-  msg << sc.source_file << ": no collision-free placement in " << kMaxPlacementAttempts
-      << " draws (seed " << seed << "; experiment.randomise ranges and min_clearance_m "
-      << rz.min_clearance_m << " m leave no room). Conflicts:";
+  const bool drawn = rz.box_x || rz.box_y || rz.box_theta || rz.goal_x || rz.goal_y || rz.robot_x ||
+                     rz.robot_y || rz.robot_theta;
+  if (!drawn) {
+    // Nothing is drawn: every attempt is the same placement, so say what collides in it.
+    msg << sc.source_file << ": the placement collides (" << docked_note(rz.dock_robots_behind_box)
+        << "min_clearance_m " << rz.min_clearance_m << " m):";
+  } else {
+    msg << sc.source_file << ": no collision-free placement in " << kMaxPlacementAttempts
+        << " draws (placement seed " << seed << ", derived from the trial seed; the "
+        << "experiment.randomise ranges and min_clearance_m " << rz.min_clearance_m
+        << " m leave no room). Conflicts:";
+  }
   for (const auto& [what, count] : conflicts) msg << ' ' << what << " ×" << count;
   throw PlacementError(msg.str());
 }

@@ -516,12 +516,13 @@ LinkCounters parse_link_counters(const std::string& text) {
                            : word == "badkey"    ? &c.unauthenticated
                            : word == "replayed"  ? &c.replayed
                            : word == "ignored"   ? &c.ignored
+                           : word == "lost"      ? &c.lost
                                                  : nullptr;
     if (field == nullptr) return LinkCounters{};
     *field = value;
     ++seen;
   }
-  c.parsed = seen == 6;
+  c.parsed = seen >= 6;  // "lost" (injected faults) came later
   return c;
 }
 

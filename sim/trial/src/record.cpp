@@ -156,6 +156,27 @@ Outcome outcome_from_string(const std::string& text) {
   return Outcome::kError;
 }
 
+namespace {
+
+std::string link_json(const LinkCounts& c) {
+  std::ostringstream o;
+  o << "{\"sent\":" << c.sent << ",\"received\":" << c.received << ",\"dropped\":" << c.dropped
+    << ",\"stale_stops\":" << c.stale_stops << '}';
+  return o.str();
+}
+
+LinkCounts link_from(const YAML::Node& n) {
+  LinkCounts c;
+  if (!n) return c;
+  c.sent = n["sent"].as<std::uint64_t>(0);
+  c.received = n["received"].as<std::uint64_t>(0);
+  c.dropped = n["dropped"].as<std::uint64_t>(0);
+  c.stale_stops = n["stale_stops"].as<std::uint64_t>(0);
+  return c;
+}
+
+}  // namespace
+
 std::string record_to_json(const TrialRecord& r) {
   std::ostringstream o;
   o << "{\"scenario\":" << json_string(r.scenario)
@@ -180,7 +201,12 @@ std::string record_to_json(const TrialRecord& r) {
     << ",\"placement_attempts\":" << r.placement_attempts
     << ",\"start_box\":" << pose_json(r.start_box) << ",\"start_goal\":" << pose_json(r.start_goal)
     << ",\"arena_size\":" << vec_json(r.arena_size) << ",\"box_size\":" << vec_json(r.box_size)
-    << ",\"goal_size\":" << vec_json(r.goal_size) << '}';
+    << ",\"goal_size\":" << vec_json(r.goal_size);
+  if (r.links_counted) {
+    o << ",\"observer_link\":" << link_json(r.observer_link)
+      << ",\"peer_link\":" << link_json(r.peer_link);
+  }
+  o << '}';
   return o.str();
 }
 
@@ -219,6 +245,9 @@ TrialRecord record_from_json(const std::string& line, const std::string& where) 
     r.arena_size = vec_from(n["arena_size"]);
     r.box_size = vec_from(n["box_size"]);
     r.goal_size = vec_from(n["goal_size"]);
+    r.links_counted = static_cast<bool>(n["observer_link"]);
+    r.observer_link = link_from(n["observer_link"]);
+    r.peer_link = link_from(n["peer_link"]);
   } catch (const std::exception& e) {
     throw std::runtime_error(where + ": bad trial record: " + e.what());
   }

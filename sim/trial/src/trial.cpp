@@ -14,6 +14,7 @@
 #include "coop/observer/board.hpp"
 #include "coop/observer/detector.hpp"
 #include "coop/platform/sim/backend.hpp"
+#include "coop/platform/sim/faulty_links.hpp"
 #include "coop/sim/geometry.hpp"
 #include "coop/sim/render/scene_renderer.hpp"
 #include "coop/sim/render/time_lapse.hpp"
@@ -37,8 +38,58 @@ std::string trial_stem(const std::string& results_dir, const std::string& label,
       .string();
 }
 
+namespace {
+
+void require_robots(const sim::Scenario& sc) {
+  if (sc.robots.empty()) {
+    throw std::runtime_error(sc.source_file +
+                             ": robots: none given, and every experiment needs at least one robot");
+  }
+}
+
+// What the trial's links carried, to count them.
+struct LinkUse {
+  std::uint64_t frames = 0;         ///< Observer frames published
+  std::uint64_t control_ticks = 0;  ///< each robot publishes its flag once a tick
+  net::LoopbackNetwork* network = nullptr;
+  platform_sim::FaultyPeerNetwork* faulty_peers = nullptr;
+  const std::vector<std::unique_ptr<platform_sim::FaultyObserverFeed>>* faulty_feeds = nullptr;
+};
+
+// Per-link counters, all robots summed. The in-process boards (no faults, no UDP) deliver every
+// frame and flag; with faults or UDP the links count what they did.
+void fill_link_counters(TrialRecord& rec, const sim::Scenario& sc,
+                        const std::vector<Controller>& controllers, const LinkUse& use) {
+  LinkCounts obs, peer;
+  const std::uint64_t peers = sc.robots.size() - 1;
+  for (std::size_t i = 0; i < sc.robots.size(); ++i) {
+    const int id = sc.robots[i].id;
+    if (use.network) {
+      const net::LinkStats& f = use.network->observer_feed(id).stats();
+      const net::NetPeerLink& l = use.network->peer_link(id);
+      obs += LinkCounts{use.frames, f.accepted, f.dropped(), 0};
+      peer += LinkCounts{l.sent(), l.stats().accepted, l.stats().dropped(), 0};
+    } else if (use.faulty_peers) {
+      obs += (*use.faulty_feeds)[i]->counters();
+      peer += use.faulty_peers->counters(id);
+    } else {
+      obs += LinkCounts{use.frames, use.frames, 0, 0};
+      peer += LinkCounts{use.control_ticks * peers, use.control_ticks * peers, 0, 0};
+    }
+    for (const Transition& t : controllers[i].transitions())
+      if (t.stimulus == std::string("observer stale")) ++obs.stale_stops;
+    peer.stale_stops += static_cast<std::uint64_t>(controllers[i].peer_flags_expired());
+  }
+  rec.links_counted = true;
+  rec.observer_link = obs;
+  rec.peer_link = peer;
+}
+
+}  // namespace
+
 TrialOutput run_trial(const sim::Scenario& scenario, const TrialOptions& opt) {
   const auto wall_start = std::chrono::steady_clock::now();
+  require_robots(scenario);
   const std::uint64_t seed =
       trial_seed(opt.base_seed.value_or(scenario.experiment.seed), opt.trial);
   const Placement placement = draw_placement(scenario, derive_seed(seed, kPlacement));
@@ -57,6 +108,23 @@ TrialOutput run_trial(const sim::Scenario& scenario, const TrialOptions& opt) {
   std::unique_ptr<net::LoopbackNetwork> network;
   if (sc.observer.use_network)
     network = std::make_unique<net::LoopbackNetwork>(ids, [&world] { return world.time_s(); });
+  // Injected link faults: on the UDP readers, or on datagram versions of the in-process boards.
+  // Without faults the boards are used as they are, so the trial's bytes do not change.
+  std::unique_ptr<platform_sim::FaultyPeerNetwork> faulty_peers;
+  std::vector<std::unique_ptr<platform_sim::FaultyObserverFeed>> faulty_feeds;
+  if (sc.link.active()) {
+    const std::uint64_t link_seed = derive_seed(seed, kLink);
+    if (network) {
+      network->set_faults(sc.link, link_seed);
+    } else {
+      faulty_peers =
+          std::make_unique<platform_sim::FaultyPeerNetwork>(ids, sc.link, link_seed, world);
+      FaultRng feeds(derive_seed(link_seed, 1));
+      for (std::size_t i = 0; i < ids.size(); ++i)
+        faulty_feeds.push_back(
+            std::make_unique<platform_sim::FaultyObserverFeed>(sc.link, feeds.next(), world));
+    }
+  }
 
   // Robots: devices bound to the world; the Observer and peers through the board or UDP.
   std::vector<std::unique_ptr<platform_sim::SimPeerLink>> local_links;
@@ -76,6 +144,9 @@ TrialOutput run_trial(const sim::Scenario& scenario, const TrialOptions& opt) {
     if (network) {
       feed = &network->observer_feed(id);
       link = &network->peer_link(id);
+    } else if (faulty_peers) {
+      feed = faulty_feeds[i].get();
+      link = &faulty_peers->link(id);
     } else {
       local_links.push_back(std::make_unique<platform_sim::SimPeerLink>(statuses, world, id));
       link = local_links.back().get();
@@ -111,6 +182,7 @@ TrialOutput run_trial(const sim::Scenario& scenario, const TrialOptions& opt) {
   FrameTally frames_seen;
   std::uint32_t seq = 0;
   std::uint64_t hash = 0;
+  std::uint64_t frames_published = 0, control_ticks = 0;
   StopCheck stop;
   double last_progress_s = 0.0;
 
@@ -129,6 +201,8 @@ TrialOutput run_trial(const sim::Scenario& scenario, const TrialOptions& opt) {
       const ObserverPoints pts = last.points();
       board.publish(pts);
       if (network) network->publisher().publish(pts);
+      for (auto& f : faulty_feeds) f->deliver(pts);
+      ++frames_published;
       frames_seen.add(now, pts);
       out.trace.samples.push_back(sample_of(sc, snap, pts));
       hash = mix_hash(hash, world.state_hash());
@@ -148,6 +222,7 @@ TrialOutput run_trial(const sim::Scenario& scenario, const TrialOptions& opt) {
       const double eyes_before = out.times.eye_render_s;
       for (std::size_t i = 0; i < controllers.size(); ++i)
         controllers[i].tick(now, robots[i]->robot());
+      ++control_ticks;
       out.times.control_s += seconds_since(t0) - (out.times.eye_render_s - eyes_before);
     }
     const auto t_phys = std::chrono::steady_clock::now();
@@ -204,6 +279,8 @@ TrialOutput run_trial(const sim::Scenario& scenario, const TrialOptions& opt) {
   }
   if (total > 0)
     for (double& s : rec.time_share) s /= total;
+  LinkUse use{frames_published, control_ticks, network.get(), faulty_peers.get(), &faulty_feeds};
+  fill_link_counters(rec, sc, controllers, use);
 
   if (video) {
     video->close();

@@ -70,6 +70,8 @@ class Controller {
   /// The wheel command of the last tick, m/s.
   double command_left_mps() const { return cmd_left_mps_; }
   double command_right_mps() const { return cmd_right_mps_; }
+  /// Times a peer's flag went stale (older than peer_max_age_s) and was taken as INACTIVE.
+  int peer_flags_expired() const { return peer_flags_expired_; }
 
  private:
   // Steps inside a state; each has a deadline on the passed-in clock.
@@ -86,6 +88,7 @@ class Controller {
   };
 
   void sense(double now_s, Robot& robot);
+  void expire_stale_peers(double now_s);
   void enter(BehaviorState next, const char* stimulus, double now_s, bool resuming = false);
   void drive(double left_mps, double right_mps);
   void spin(double ccw_rad, double now_s);  ///< timed spin in place, sets the phase deadline
@@ -158,6 +161,8 @@ class Controller {
   RedBlob blob_;
   std::uint32_t blob_seq_ = 0;
   std::vector<PeerStatus> peers_;
+  std::vector<int> stale_peers_;  ///< ids whose flag is stale now
+  int peer_flags_expired_ = 0;
   double cmd_left_mps_ = 0.0;
   double cmd_right_mps_ = 0.0;
 

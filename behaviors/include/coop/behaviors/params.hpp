@@ -74,6 +74,9 @@ struct BehaviorParams {
   double go_around_extra_s =
       3.0;  ///< GO AROUND BOX: keep following this long once on the right side
   double go_around_lost_s = 6.0;  ///< GO AROUND BOX: box out of IR range this long → SEARCH
+  /// A peer's flag not heard for this long counts as INACTIVE: a silent peer (lost datagrams, a
+  /// dead robot) can never hold us waiting as ACTIVE or lure us into pushing as WAITING.
+  double peer_max_age_s = 1.0;
   /// GO AROUND BOX: farther from the box centroid than this many marker separations (Observer
   /// image) means the robot is following a wall, not the box → SEARCH.
   double go_around_max_range = 1.0;

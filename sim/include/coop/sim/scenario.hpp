@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "coop/behaviors/params.hpp"
+#include "coop/platform/link_faults.hpp"
 #include "coop/platform/types.hpp"
 
 namespace coop::sim {
@@ -242,6 +243,9 @@ struct Scenario {
   BehaviorParams behavior;
   ExperimentConfig experiment;
   TimingConfig timing;
+  /// Faults injected on every datagram of the Observer's points and the status flags, on the
+  /// in-process link and on UDP (observer.use_network), seeded by the trial. Default: none.
+  LinkFaults link;
 };
 
 }  // namespace coop::sim

@@ -52,6 +52,10 @@ class MockRobot {
   ObserverPoints& observer() { return observer_; }
   void set_peer(int robot_id, Status status, double stamp_s);
   void clear_peers() { peers_.clear(); }
+  /// Stamps every peer's flag `now_s`: live peers repeat their flags.
+  void refresh_peers(double now_s) {
+    for (PeerStatus& p : peers_) p.stamp_s = now_s;
+  }
 
   // Kinematics (off until enabled).
   void enable_kinematics(const Kinematics& start);

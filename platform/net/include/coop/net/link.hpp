@@ -11,6 +11,7 @@
 
 #include "coop/net/datagram.hpp"
 #include "coop/net/udp.hpp"
+#include "coop/platform/link_faults.hpp"
 #include "coop/platform/robot.hpp"
 
 namespace coop {
@@ -27,7 +28,14 @@ struct LinkStats {
   std::uint64_t unauthenticated = 0;  ///< HMAC mismatch (wrong key or tampered)
   std::uint64_t replayed = 0;  ///< sequence number not newer: duplicate, reordered or replayed
   std::uint64_t ignored = 0;   ///< authentic but not for this reader (other type, own echo)
-  std::uint64_t dropped() const { return malformed + unauthenticated + replayed + ignored; }
+  std::uint64_t lost = 0;      ///< lost by injected faults (set_faults), not counted in received
+  std::uint64_t dropped() const { return malformed + unauthenticated + replayed + ignored + lost; }
+};
+
+/// One datagram as the socket gave it.
+struct Datagram {
+  std::vector<std::uint8_t> bytes;
+  Endpoint from;
 };
 
 /// Per-sender replay and reordering guard: accepts a datagram only if its sequence number is
@@ -69,9 +77,12 @@ class NetObserverFeed : public ObserverFeed {
   }
   const LinkStats& stats() const { return stats_; }
   Endpoint local_endpoint() const { return socket_.local_endpoint(); }
+  /// Injects seeded faults on what this reader receives (for tests; inactive faults: none).
+  void set_faults(const LinkFaults& faults, std::uint64_t seed);
 
  private:
   UdpSocket socket_;
+  std::unique_ptr<FaultyChannel<Datagram>> faults_;
   Key key_;
   Clock clock_;
   ReplayFilter filter_;
@@ -122,9 +133,14 @@ class NetPeerLink : public PeerLink {
   void poll();
   const LinkStats& stats() const { return stats_; }
   Endpoint local_endpoint() const { return socket_.local_endpoint(); }
+  /// Injects seeded faults on what this robot receives from its peers.
+  void set_faults(const LinkFaults& faults, std::uint64_t seed);
+  /// Status datagrams sent (one per peer per send).
+  std::uint64_t sent() const { return sent_; }
 
  private:
   UdpSocket socket_;
+  std::unique_ptr<FaultyChannel<Datagram>> faults_;
   std::vector<Endpoint> peers_;
   Key key_;
   int own_id_;
@@ -134,6 +150,7 @@ class NetPeerLink : public PeerLink {
   LinkStats stats_;
   std::uint32_t session_;
   std::uint32_t seq_ = 0;
+  std::uint64_t sent_ = 0;
   bool sent_once_ = false;
   Status last_sent_ = Status::kInactive;
   double last_send_s_ = 0.0;
@@ -153,6 +170,8 @@ class LoopbackNetwork {
   /// Throws std::out_of_range for an unknown robot id.
   NetObserverFeed& observer_feed(int robot_id);
   NetPeerLink& peer_link(int robot_id);
+  /// Injects the same faults on every reader (Observer feeds and peer links), seeded per reader.
+  void set_faults(const LinkFaults& faults, std::uint64_t seed);
 
  private:
   std::unique_ptr<ObserverPublisher> publisher_;

@@ -53,7 +53,7 @@ struct RealtimeOptions {
 struct LinkCounters {
   bool parsed = false;
   std::uint64_t received = 0, accepted = 0, malformed = 0, unauthenticated = 0, replayed = 0,
-                ignored = 0;
+                ignored = 0, lost = 0;
 };
 
 struct RobotProcessReport {

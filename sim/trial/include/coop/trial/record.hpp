@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "coop/behaviors/controller.hpp"
+#include "coop/platform/link_faults.hpp"
 #include "coop/platform/types.hpp"
 #include "coop/sim/scenario.hpp"
 
@@ -58,6 +59,11 @@ struct TrialRecord {
   /// Sizes for drawing the plots without the scenario file: arena (width, length), box
   /// (length, width), goal footprint (x, y), metres.
   sim::Vec2 arena_size, box_size, goal_size;
+  /// The Observer's points to the robots, and the status flags between them, all robots summed
+  /// (link.* faults, docs/faults.md). Not counted by `coop run --robots-external` (the robots'
+  /// logs carry their links' counters): links_counted is false and the record has no such fields.
+  bool links_counted = false;
+  LinkCounts observer_link, peer_link;
 };
 
 /// One Observer frame: what it published and what was true at capture.
