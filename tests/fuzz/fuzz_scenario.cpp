@@ -2,14 +2,23 @@
 // ScenarioError; a scenario that loads must then build its world, step one simulated second and
 // evaluate the metrics (exercise.hpp). Any other exception, a crash, a leak, a timeout or a
 // sanitizer report is a finding, fixed in validation. An input whose first line starts with
-// "--set " also exercises parse_override and the override path.
+// "--set " also exercises parse_override and the override path. COOP_FUZZ_LOADER_ONLY=1 skips
+// the world (a loader-only run: many more executions per second, for long runs of the parser).
 #include <cstddef>
+#include <cstdlib>
 #include <cstdint>
 #include <string>
 #include <vector>
 
 #include "coop/sim/scenario_loader.hpp"
 #include "exercise.hpp"
+
+namespace {
+const bool kLoaderOnly = [] {
+  const char* v = std::getenv("COOP_FUZZ_LOADER_ONLY");
+  return v != nullptr && std::string(v) == "1";
+}();
+}  // namespace
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   std::string text(reinterpret_cast<const char*>(data), size);
@@ -22,7 +31,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     }
     const coop::sim::Scenario scenario =
         coop::sim::load_scenario_text(text, "fuzz.yaml", overrides);
-    coop::testing::exercise_scenario(scenario, 1.0);
+    if (!kLoaderOnly) coop::testing::exercise_scenario(scenario, 1.0);
   } catch (const coop::sim::ScenarioError&) {
     // Expected for bad input.
   }

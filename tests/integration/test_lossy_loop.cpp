@@ -29,12 +29,16 @@ TEST(LossyLoop, ExpATrialSucceedsWith30PercentLossOnEveryDatagram) {
   const LinkCounts& obs = out.record.observer_link;
   const LinkCounts& peer = out.record.peer_link;
   ASSERT_TRUE(out.record.links_counted);
-  // Two robots: every frame goes to both, every tick's flag to the other.
-  ASSERT_GT(obs.sent, 1000u);
-  EXPECT_NEAR(static_cast<double>(obs.dropped) / obs.sent, 0.3, 0.03);
-  EXPECT_EQ(obs.received + obs.dropped, obs.sent);
-  EXPECT_NEAR(static_cast<double>(peer.dropped) / peer.sent, 0.3, 0.03);
-  EXPECT_EQ(obs.stale_stops, 0u);  // a 1 s staleness limit is 10 frames: never all lost
+  // Two robots. Each frame is sent again every control tick (20 Hz against the Observer's 2 Hz):
+  // nearly every frame reaches both robots, and none goes stale.
+  const auto frames = static_cast<std::uint64_t>(out.record.observer_frames - 1);
+  EXPECT_GT(obs.sent, 2 * 9 * frames);
+  EXPECT_GE(obs.received, 2 * frames * 98 / 100);
+  EXPECT_LE(obs.received + obs.dropped, obs.sent);
+  EXPECT_EQ(obs.stale_stops, 0u);
+  // Flags: one a tick to the other robot; 30 % of them lost.
+  EXPECT_NEAR(static_cast<double>(peer.dropped) / peer.sent, 0.3, 0.02);
+  EXPECT_EQ(peer.stale_stops, 0u);
 }
 
 TEST(LossyLoop, FaultsOffLeaveTheTrialUnchanged) {

@@ -57,7 +57,8 @@ struct LinkUse {
 };
 
 // Per-link counters, all robots summed. The in-process boards (no faults, no UDP) deliver every
-// frame and flag; with faults or UDP the links count what they did.
+// frame and flag; with faults or UDP the links count what they did (with faults the Observer's
+// points are also repeated each control tick: sent counts the repeats, received the new ones).
 void fill_link_counters(TrialRecord& rec, const sim::Scenario& sc,
                         const std::vector<Controller>& controllers, const LinkUse& use) {
   LinkCounts obs, peer;
@@ -67,7 +68,7 @@ void fill_link_counters(TrialRecord& rec, const sim::Scenario& sc,
     if (use.network) {
       const net::LinkStats& f = use.network->observer_feed(id).stats();
       const net::NetPeerLink& l = use.network->peer_link(id);
-      obs += LinkCounts{use.frames, f.accepted, f.dropped(), 0};
+      obs += LinkCounts{use.network->publisher().sent(), f.accepted, f.dropped(), 0};
       peer += LinkCounts{l.sent(), l.stats().accepted, l.stats().dropped(), 0};
     } else if (use.faulty_peers) {
       obs += (*use.faulty_feeds)[i]->counters();
@@ -218,6 +219,13 @@ TrialOutput run_trial(const sim::Scenario& scenario, const TrialOptions& opt) {
       }
     }
     if (control.due(step)) {
+      // Over a faulty link the Observer's latest points are state too: sent again every control
+      // tick, so a frame is lost only if every copy is (readers drop the repeats by sequence).
+      if (sc.link.active() && have_frame) {
+        const ObserverPoints pts = last.points();
+        for (auto& f : faulty_feeds) f->deliver(pts);
+        if (network) network->publisher().publish(pts);
+      }
       const auto t0 = std::chrono::steady_clock::now();
       const double eyes_before = out.times.eye_render_s;
       for (std::size_t i = 0; i < controllers.size(); ++i)
