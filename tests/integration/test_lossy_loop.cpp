@@ -42,8 +42,9 @@ TEST(LossyLoop, ExpATrialSucceedsWith30PercentLossOnEveryDatagram) {
 }
 
 TEST(LossyLoop, FaultsOffLeaveTheTrialUnchanged) {
-  // 30 simulated seconds: the docked start, the first pushes.
-  const sim::Override limit = sim::parse_override("experiment.time_limit_s=30");
+  // 15 simulated seconds (the docked start, squaring up, the first push): it also runs under
+  // the sanitizers, where every rendered frame is slow.
+  const sim::Override limit = sim::parse_override("experiment.time_limit_s=15");
   const TrialOutput plain = exp_a({limit});
   const TrialOutput zero = exp_a({limit, sim::parse_override("link={loss: 0, duplicate: 0}")});
   EXPECT_EQ(plain.trajectory_hash, zero.trajectory_hash);
@@ -53,7 +54,7 @@ TEST(LossyLoop, FaultsOffLeaveTheTrialUnchanged) {
   EXPECT_EQ(plain.record.observer_link.received, plain.record.observer_link.sent);
   EXPECT_GT(plain.record.peer_link.sent, 0u);
   // Faults on are seeded: the same trial repeats exactly (here even the same as without
-  // faults: over these 30 s no decision came late enough to change, though 30 % were lost).
+  // faults: in these 15 s no decision came late enough to change, though 30 % were lost).
   const sim::Override loss = sim::parse_override("link.loss=0.3");
   const TrialOutput lossy = exp_a({limit, loss}), again = exp_a({limit, loss});
   EXPECT_EQ(lossy.trajectory_hash, again.trajectory_hash);
