@@ -48,6 +48,13 @@ TEST(Hostile, ImplausibleNumbersAreOutOfRange) {
                "experiment.randomise.floor.patch_mu.1", "out of range");
 }
 
+TEST(Hostile, FuzzFindings) {
+  // A robot-colour key that is no id (here with a dot and a non-ASCII byte) is an error at the
+  // key, not a range-table lookup of a path nobody wrote (found by fuzz_scenario, 451,746 runs).
+  expect_error("observer:\n  robot_colours:\n    1.\xe1x: {h_min: 105}\n", 3,
+               "observer.robot_colours.1.\xe1x", "expected a whole number");
+}
+
 TEST(Hostile, CrossKeyChecks) {
   expect_error("timing:\n  physics_hz: 50\n  control_hz: 60\n", 3, "timing.control_hz",
                "exceeds the physics rate 50 Hz");

@@ -119,12 +119,13 @@ void read_observer(MapReader& top, ObserverConfig& obs) {
     if (!n->is_map()) fail(n->where, "observer.robot_colours", "expected a map: robot id → HSV");
     obs.robot_colours.clear();
     for (const Node& entry : n->children) {
+      // The key is checked as an id before it becomes part of a path (it may hold any text).
       const std::string path = "observer.robot_colours." + entry.key;
       Node id_node;
       id_node.kind = Node::Kind::kScalar;
       id_node.scalar = entry.key;
       id_node.where = entry.key_where;
-      const int id = to_integer(id_node, path, table_bounds(path));
+      const int id = to_integer(id_node, path, table_bounds("observer.robot_colours.*"));
       HsvRange hsv;
       read_hsv(entry, path, hsv);
       obs.robot_colours.emplace_back(id, hsv);
