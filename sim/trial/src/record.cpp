@@ -161,6 +161,27 @@ Outcome outcome_from_string(const std::string& text) {
   return Outcome::kError;
 }
 
+namespace {
+
+std::string link_json(const LinkCounts& c) {
+  std::ostringstream o;
+  o << "{\"sent\":" << c.sent << ",\"received\":" << c.received << ",\"dropped\":" << c.dropped
+    << ",\"stale_stops\":" << c.stale_stops << '}';
+  return o.str();
+}
+
+LinkCounts link_from(const YAML::Node& n) {
+  LinkCounts c;
+  if (!n) return c;
+  c.sent = n["sent"].as<std::uint64_t>(0);
+  c.received = n["received"].as<std::uint64_t>(0);
+  c.dropped = n["dropped"].as<std::uint64_t>(0);
+  c.stale_stops = n["stale_stops"].as<std::uint64_t>(0);
+  return c;
+}
+
+}  // namespace
+
 std::string record_to_json(const TrialRecord& r) {
   std::ostringstream o;
   o << "{\"scenario\":" << json_string(r.scenario)
@@ -187,7 +208,12 @@ std::string record_to_json(const TrialRecord& r) {
     << ",\"arena_size\":" << vec_json(r.arena_size) << ",\"box_size\":" << vec_json(r.box_size)
     << ",\"goal_size\":" << vec_json(r.goal_size)
     << ",\"scenario_hash\":" << json_string(r.scenario_hash)
-    << ",\"version\":" << json_string(r.version) << '}';
+    << ",\"version\":" << json_string(r.version);
+  if (r.links_counted) {
+    o << ",\"observer_link\":" << link_json(r.observer_link)
+      << ",\"peer_link\":" << link_json(r.peer_link);
+  }
+  o << '}';
   return o.str();
 }
 
@@ -228,6 +254,9 @@ TrialRecord record_from_json(const std::string& line, const std::string& where) 
     r.goal_size = vec_from(n["goal_size"]);
     r.scenario_hash = n["scenario_hash"].as<std::string>("");
     r.version = n["version"].as<std::string>("");
+    r.links_counted = static_cast<bool>(n["observer_link"]);
+    r.observer_link = link_from(n["observer_link"]);
+    r.peer_link = link_from(n["peer_link"]);
   } catch (const std::exception& e) {
     throw std::runtime_error(where + ": bad trial record: " + e.what());
   }

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "coop/behaviors/controller.hpp"
+#include "coop/platform/link_faults.hpp"
 #include "coop/platform/types.hpp"
 #include "coop/sim/scenario.hpp"
 
@@ -62,6 +63,11 @@ struct TrialRecord {
   /// files and --set overrides, and the software version (git describe) that ran the trial.
   std::string scenario_hash;
   std::string version;
+  /// The Observer's points to the robots, and the status flags between them, all robots summed
+  /// (link.* faults, docs/faults.md). Not counted by `coop run --robots-external` (the robots'
+  /// logs carry their links' counters): links_counted is false and the record has no such fields.
+  bool links_counted = false;
+  LinkCounts observer_link, peer_link;
 };
 
 /// One Observer frame: what it published and what was true at capture.
