@@ -250,6 +250,18 @@ TEST(Summary, ThesisTablesBesideExperimentsAAndBOnly) {
   EXPECT_EQ(thesis_table("exp_c"), nullptr);
 }
 
+TEST(Summary, ThesisPathEfficiencyIsJudgedWithinThreeHundredths) {
+  // Table II's PE is 0.9646 ± 0.0216: 0.935 is outside one SD but within the bar's 0.03; 0.930
+  // is outside both.
+  for (const double pe : {0.935, 0.930}) {
+    TrialRecord r = synthetic("exp_b", 0, 150, Outcome::kSuccess);
+    r.observer.path_efficiency = pe;
+    const std::string md = summary_markdown(summarise({r}), "x");
+    const std::string cell = pe > 0.932 ? "| 0.9350 ✓ |" : "| 0.9300 ✗ |";
+    EXPECT_NE(md.find(cell), std::string::npos) << md;
+  }
+}
+
 TEST(Records, AtomicWriteReplacesWholeAndLeavesNoTemporary) {
   const std::filesystem::path dir =
       std::filesystem::temp_directory_path() / "coop_results_test_atomic";

@@ -97,8 +97,13 @@ const ThesisTable kTableI{
 const ThesisTable kTableII{
     "Table II", {141.57, 0.9646, 32.68, 174.47, 369.96}, {48.00, 0.0216, 7.58, 43.72, 151.65}};
 
-// Simulated beside published: the thesis's mean and SD, and whether the simulated mean lies
-// within one thesis SD (✓/✗).
+// The calibration bar (docs/calibration.md): within one thesis SD, PE within 0.03.
+double thesis_tolerance(const Column& c, const ThesisTable& t) {
+  return c.field == &MetricSet::path_efficiency ? 0.03 : t.sd.*(c.field);
+}
+
+// Simulated beside published: the thesis's mean and SD, and whether the simulated mean meets the
+// calibration bar (✓/✗).
 void thesis_section(std::ostringstream& o, const std::vector<ScenarioSummary>& sums) {
   bool any = false;
   for (const ScenarioSummary& s : sums) {
@@ -106,7 +111,8 @@ void thesis_section(std::ostringstream& o, const std::vector<ScenarioSummary>& s
     if (!t) continue;
     if (!any) {
       o << "\n## Against the thesis\n\nThe thesis's published tables beside the simulated "
-           "figures above; ✓ when the simulated mean is within one thesis SD.\n\n| |";
+           "figures above; ✓ when the simulated mean is within one thesis SD (PE: within 0.03, the "
+           "calibration bar).\n\n| |";
       for (const Column& c : kColumns) o << ' ' << c.header << " |";
       o << "\n|---|";
       for (std::size_t i = 0; i < std::size(kColumns); ++i) o << "---|";
@@ -120,7 +126,7 @@ void thesis_section(std::ostringstream& o, const std::vector<ScenarioSummary>& s
     o << "\n| " << s.scenario << " simulated mean |";
     for (const Column& c : kColumns) {
       const double v = (s.observer.*(c.stat)).mean;
-      const bool ok = std::abs(v - t->mean.*(c.field)) <= t->sd.*(c.field);
+      const bool ok = std::abs(v - t->mean.*(c.field)) <= thesis_tolerance(c, *t);
       o << ' ' << fmt(v, c.decimals) << (std::isfinite(v) ? (ok ? " ✓" : " ✗") : "") << " |";
     }
     o << '\n';
