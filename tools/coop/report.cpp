@@ -96,7 +96,8 @@ void summary_tables(std::ostringstream& o, const std::vector<trial::ScenarioSumm
   o << "<h2>Results (thesis layout)</h2>\n<p>Mean and SD over the successful trials, from the "
        "Observer's frames (PE and angles in image pixels, final distance via the floor "
        "calibration). For Experiments A and B the thesis's published Table I and Table II are "
-       "shown beside the simulated figures; ✓ marks a simulated mean within one thesis SD.</p>\n"
+       "shown beside the simulated figures; ✓ marks a simulated mean within one thesis SD "
+       "(PE: within 0.03).</p>\n"
        "<table id=\"summary\">\n";
   metric_header(o, "");
   for (const trial::ScenarioSummary& s : sums) {
@@ -107,8 +108,8 @@ void summary_tables(std::ostringstream& o, const std::vector<trial::ScenarioSumm
       const double v = (m.*(c.stat)).mean;
       o << "<td class=n>" << fmt(v, c.decimals);
       if (t && std::isfinite(v))
-        o << (std::abs(v - t->mean.*(c.field)) <= t->sd.*(c.field) ? " <span class=ok>✓</span>"
-                                                                   : " <span class=bad>✗</span>");
+        o << (trial::meets_thesis_bar(*t, c.field, v) ? " <span class=ok>✓</span>"
+                                                      : " <span class=bad>✗</span>");
       o << "</td>";
     }
     o << "</tr>\n<tr><td>" << esc(s.scenario) << " SD</td>";

@@ -97,11 +97,6 @@ const ThesisTable kTableI{
 const ThesisTable kTableII{
     "Table II", {141.57, 0.9646, 32.68, 174.47, 369.96}, {48.00, 0.0216, 7.58, 43.72, 151.65}};
 
-// The calibration bar (docs/calibration.md): within one thesis SD, PE within 0.03.
-double thesis_tolerance(const Column& c, const ThesisTable& t) {
-  return c.field == &MetricSet::path_efficiency ? 0.03 : t.sd.*(c.field);
-}
-
 // Simulated beside published: the thesis's mean and SD, and whether the simulated mean meets the
 // calibration bar (✓/✗).
 void thesis_section(std::ostringstream& o, const std::vector<ScenarioSummary>& sums) {
@@ -126,7 +121,7 @@ void thesis_section(std::ostringstream& o, const std::vector<ScenarioSummary>& s
     o << "\n| " << s.scenario << " simulated mean |";
     for (const Column& c : kColumns) {
       const double v = (s.observer.*(c.stat)).mean;
-      const bool ok = std::abs(v - t->mean.*(c.field)) <= thesis_tolerance(c, *t);
+      const bool ok = meets_thesis_bar(*t, c.field, v);
       o << ' ' << fmt(v, c.decimals) << (std::isfinite(v) ? (ok ? " ✓" : " ✗") : "") << " |";
     }
     o << '\n';
@@ -151,6 +146,11 @@ const ThesisTable* thesis_table(const std::string& label) {
   if (label == "exp_a") return &kTableI;
   if (label == "exp_b") return &kTableII;
   return nullptr;
+}
+
+bool meets_thesis_bar(const ThesisTable& table, double MetricSet::*metric, double simulated_mean) {
+  const double tolerance = metric == &MetricSet::path_efficiency ? 0.03 : table.sd.*metric;
+  return std::abs(simulated_mean - table.mean.*metric) <= tolerance;
 }
 
 std::vector<ScenarioSummary> summarise(const std::vector<TrialRecord>& records) {

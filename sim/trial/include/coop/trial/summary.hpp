@@ -56,6 +56,9 @@ struct ThesisTable {
   MetricSet mean, sd;
 };
 const ThesisTable* thesis_table(const std::string& scenario_label);
+/// The calibration bar (docs/calibration.md): the simulated mean of `metric` lies within one
+/// thesis SD of the thesis's mean, or for PE within 0.03.
+bool meets_thesis_bar(const ThesisTable& table, double MetricSet::*metric, double simulated_mean);
 
 /// Groups records by scenario (in order of first appearance) and summarises each.
 std::vector<ScenarioSummary> summarise(const std::vector<TrialRecord>& records);
