@@ -4,17 +4,10 @@
 
 #include "coop/sim/scenario_loader.hpp"
 #include "coop/trial/trial.hpp"
+#include "sanitizer_skip.hpp"
 
 namespace coop::trial {
 namespace {
-
-#ifdef COOP_TEST_UNDER_SANITIZERS
-// A whole trial renders thousands of 1920×1080 frames: minutes under ASan. Only skipped there.
-#define SKIP_UNDER_SANITIZERS() \
-  GTEST_SKIP() << "a whole closed-loop trial is too slow under sanitizers"
-#else
-#define SKIP_UNDER_SANITIZERS() (void)0
-#endif
 
 // Trial `trial` of a shipped scenario, as `coop run FILE --trial K` runs it.
 TrialOutput shipped_trial(const char* file, int trial) {

@@ -5,16 +5,10 @@
 
 #include "coop/sim/scenario_loader.hpp"
 #include "coop/trial/trial.hpp"
+#include "sanitizer_skip.hpp"
 
 namespace coop::trial {
 namespace {
-
-#ifdef COOP_TEST_UNDER_SANITIZERS
-#define SKIP_UNDER_SANITIZERS() \
-  GTEST_SKIP() << "a whole closed-loop trial is too slow under sanitizers"
-#else
-#define SKIP_UNDER_SANITIZERS() (void)0
-#endif
 
 TrialOutput exp_a(const std::vector<sim::Override>& overrides, int trial = 0) {
   TrialOptions opt;
@@ -68,8 +62,7 @@ TEST(LossyLoop, DuplicatedReorderedAndDelayedDatagramsOverUdp) {
   const TrialOutput out =
       exp_a({sim::parse_override("experiment.time_limit_s=30"),
              sim::parse_override("observer.use_network=true"),
-             sim::parse_override(
-                 "link={loss: 0.3, duplicate: 0.2, reorder: 0.2, delay_s: 0.05}")});
+             sim::parse_override("link={loss: 0.3, duplicate: 0.2, reorder: 0.2, delay_s: 0.05}")});
   EXPECT_NE(out.record.outcome, Outcome::kError) << out.record.stop_reason;
   const LinkCounts& obs = out.record.observer_link;
   EXPECT_GT(obs.received, 0u);
