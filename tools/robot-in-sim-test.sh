@@ -64,13 +64,18 @@ if pgrep -f -- "$tmp" >/dev/null; then fail "processes left behind: $(pgrep -af 
   --robot-wrapper "$qemu" --robot-exe "$robot" --out "$tmp/killed" >"$tmp/killed.txt" 2>&1 &
 sim=$!
 logs=$tmp/killed/trials/ci_robot_in_loop/trial_0_robots
-for _ in $(seq 100); do grep -qs "observer age" "$logs/robot0.log" "$logs/robot1.log" && break; sleep 0.1; done
+# Both robots must be in their loop (stop handlers installed) before the kill: grep -q over two
+# files succeeds when either matches, so each log is checked on its own.
+running() { grep -qs "observer age" "$logs/robot0.log" && grep -qs "observer age" "$logs/robot1.log"; }
+for _ in $(seq 300); do running && break; sleep 0.1; done
+running || fail "the robots did not reach their loop within 30 s: $(cat "$tmp/killed.txt")"
 kill -KILL "$sim"
 wait "$sim" 2>/dev/null || true
 for _ in $(seq 50); do pgrep -f -- "$tmp/killed" >/dev/null || break; sleep 0.1; done
 if pgrep -f -- "$tmp/killed" >/dev/null; then fail "robots outlived a killed simulator: $(pgrep -af -- "$tmp/killed")"; fi
 for r in 0 1; do
-  tail -n 1 "$logs/robot$r.log" | grep -q "safe stop (signal)" || fail "robot $r did not stop safely when the simulator was killed"
+  tail -n 1 "$logs/robot$r.log" | grep -q "safe stop (signal)" ||
+    fail "robot $r did not stop safely when the simulator was killed; its log ends: $(tail -n 5 "$logs/robot$r.log")"
 done
 
 grep -E "pace|robot [0-9]:" "$tmp/run.txt"
