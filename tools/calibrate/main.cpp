@@ -19,6 +19,7 @@
 
 #include "coop/observer/calibration.hpp"
 #include "coop/observer/floor_mapper.hpp"
+#include "coop_args.hpp"
 #include "coop_tool.hpp"
 
 namespace {
@@ -46,19 +47,16 @@ const char* kUsage =
 }
 
 cv::Size parse_pattern(const std::string& s, const std::string& key) {
-  int w = 0, h = 0;
-  char x = 0;
-  if (std::sscanf(s.c_str(), "%d%c%d", &w, &x, &h) != 3 || (x != 'x' && x != 'X') || w < 2 || h < 2)
-    usage_error(key + " needs WxH with W, H >= 2, got '" + s + "'");
-  return {w, h};
+  std::string lower = s;
+  std::replace(lower.begin(), lower.end(), 'X', 'x');
+  const auto wh = coop::tool::split_pair(key, lower, 'x', "WxH, e.g. 9x6");
+  return {static_cast<int>(coop::tool::parse_integer(key, wh.first, 2, 1000)),
+          static_cast<int>(coop::tool::parse_integer(key, wh.second, 2, 1000))};
 }
 
-double parse_positive(const std::string& s, const std::string& key) {
-  char* end = nullptr;
-  const double v = std::strtod(s.c_str(), &end);
-  if (end == s.c_str() || *end != '\0' || !(v > 0.0))
-    usage_error(key + " needs a positive number, got '" + s + "'");
-  return v;
+cv::Point2d parse_point(const std::string& s, const std::string& key) {
+  const auto xy = coop::tool::split_pair(key, s, ',', "X,Y in metres");
+  return {coop::tool::parse_number(key, xy.first), coop::tool::parse_number(key, xy.second)};
 }
 
 struct Args {
@@ -69,43 +67,33 @@ struct Args {
   cv::Point2d origin;
 };
 
-Args parse(int argc, char** argv) {
+Args parse_words(coop::tool::Args& words) {
+  using coop::tool::parse_positive;
   Args a;
-  for (int i = 1; i < argc; ++i) {
-    const std::string k = argv[i];
-    auto value = [&]() -> std::string {
-      if (i + 1 >= argc) usage_error(k + " needs a value");
-      return argv[++i];
-    };
+  while (!words.done()) {
+    const std::string k = words.next();
     if (k == "--images")
-      a.images = value();
+      a.images = words.value(k);
     else if (k == "--pattern")
-      a.pattern = parse_pattern(value(), k);
+      a.pattern = parse_pattern(words.value(k), k);
     else if (k == "--square")
-      a.square = parse_positive(value(), k);
+      a.square = parse_positive(k, words.value(k));
     else if (k == "--out")
-      a.out = value();
+      a.out = words.value(k);
     else if (k == "--floor-image")
-      a.floor_image = value();
+      a.floor_image = words.value(k);
     else if (k == "--floor-pattern")
-      a.floor_pattern = parse_pattern(value(), k);
+      a.floor_pattern = parse_pattern(words.value(k), k);
     else if (k == "--floor-square")
-      a.floor_square = parse_positive(value(), k);
+      a.floor_square = parse_positive(k, words.value(k));
     else if (k == "--floor-reversed")
       a.reversed = true;
     else if (k == "--overlay")
-      a.overlay = value();
-    else if (k == "--floor-yaw") {
-      const std::string v = value();
-      char* end = nullptr;
-      a.floor_yaw_deg = std::strtod(v.c_str(), &end);
-      if (end == v.c_str() || *end != '\0')
-        usage_error("--floor-yaw needs a number, got '" + v + "'");
-    } else if (k == "--floor-origin") {
-      const std::string v = value();
-      char comma = 0;
-      if (std::sscanf(v.c_str(), "%lf%c%lf", &a.origin.x, &comma, &a.origin.y) != 3 || comma != ',')
-        usage_error("--floor-origin needs X,Y in metres, got '" + v + "'");
+      a.overlay = words.value(k);
+    else if (k == "--floor-yaw")
+      a.floor_yaw_deg = coop::tool::parse_number(k, words.value(k));
+    else if (k == "--floor-origin") {
+      a.origin = parse_point(words.value(k), k);
       a.has_origin = true;
     } else if (k == "--help" || k == "-h") {
       std::cout << kUsage << coop::tool::kExitCodesHelp;
@@ -114,7 +102,18 @@ Args parse(int argc, char** argv) {
       std::cout << coop::tool::version_line("coop-calibrate") << "\n";
       std::exit(0);
     } else
-      usage_error("unknown option " + k);
+      throw coop::tool::UsageError("unknown option " + k);
+  }
+  return a;
+}
+
+Args parse(int argc, char** argv) {
+  coop::tool::Args words(argc, argv);
+  Args a;
+  try {
+    a = parse_words(words);
+  } catch (const coop::tool::UsageError& e) {
+    usage_error(e.what());
   }
   if (a.images.empty() || a.out.empty() || a.pattern.width == 0 || a.square == 0.0)
     usage_error("--images, --pattern, --square and --out are required");

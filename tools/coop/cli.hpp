@@ -10,14 +10,12 @@
 #include "campaign.hpp"
 #include "coop/sim/scenario_loader.hpp"
 #include "coop/trial/record.hpp"
+#include "coop_args.hpp"
 
 namespace coop::cli {
 
 /// A usage error: bad or unknown option. Printed with the usage line, exit code 2.
-class UsageError : public std::runtime_error {
- public:
-  using std::runtime_error::runtime_error;
-};
+using UsageError = tool::UsageError;
 
 /// Bad input that is not a command-line mistake (a folder that is not a results folder, a resume
 /// refused): exit code 2, printed without the usage text.

@@ -1,48 +1,23 @@
-#include <cerrno>
-#include <cmath>
-#include <cstdlib>
 #include <ctime>
 #include <limits>
 
 #include "cli.hpp"
+#include "coop_args.hpp"
 
 namespace coop::cli {
 namespace {
 
-std::uint64_t parse_u64(const std::string& opt, const std::string& v) {
-  char* end = nullptr;
-  errno = 0;
-  const unsigned long long n = std::strtoull(v.c_str(), &end, 10);
-  if (v.empty() || v[0] == '-' || *end != '\0' || errno == ERANGE)
-    throw UsageError(opt + ": expected a non-negative integer, got '" + v + "'");
-  return n;
-}
+using tool::parse_positive;
+using tool::parse_u64;
 
 int parse_int(const std::string& opt, const std::string& v, int min) {
-  const std::uint64_t n = parse_u64(opt, v);
-  if (n > 1000000 || static_cast<int>(n) < min)
-    throw UsageError(opt + ": expected an integer ≥ " + std::to_string(min) + ", got '" + v + "'");
-  return static_cast<int>(n);
-}
-
-double parse_positive(const std::string& opt, const std::string& v) {
-  char* end = nullptr;
-  const double x = std::strtod(v.c_str(), &end);
-  if (v.empty() || *end != '\0' || !(x > 0.0) || !std::isfinite(x))
-    throw UsageError(opt + ": expected a positive number, got '" + v + "'");
-  return x;
+  return static_cast<int>(tool::parse_integer(opt, v, min, 1000000));
 }
 
 // Walks argv; handles the options every command shares. Returns false if `a` is not one.
-class Args {
+class Args : public tool::Args {
  public:
-  explicit Args(const std::vector<std::string>& args) : args_(args) {}
-  bool done() const { return i_ >= args_.size(); }
-  const std::string& next() { return args_[i_++]; }
-  const std::string& value(const std::string& opt) {
-    if (done()) throw UsageError(opt + ": missing value");
-    return next();
-  }
+  using tool::Args::Args;
   bool common(const std::string& a, CommonOptions& c) {
     if (a == "--set") {
       const std::string& kv = value(a);
@@ -63,10 +38,6 @@ class Args {
     }
     return true;
   }
-
- private:
-  const std::vector<std::string>& args_;
-  std::size_t i_ = 0;
 };
 
 }  // namespace

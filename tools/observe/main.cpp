@@ -19,10 +19,11 @@
 #include "coop/net/link.hpp"
 #include "coop/observer/config_io.hpp"
 #include "coop/observer/detector.hpp"
+#include "coop_args.hpp"
+#include "coop_tool.hpp"
 #include "source.hpp"
 #ifdef COOP_HAVE_SCENARIO
 #include "coop/sim/scenario_loader.hpp"
-#include "coop_tool.hpp"
 #endif
 
 namespace {
@@ -57,53 +58,55 @@ struct Args {
   std::exit(2);
 }
 
-Args parse(int argc, char** argv) {
+Args parse_words(coop::tool::Args& words) {
   Args a;
-  for (int i = 1; i < argc; ++i) {
-    const std::string k = argv[i];
-    auto value = [&]() -> std::string {
-      if (i + 1 >= argc) usage_error(k + " needs a value");
-      return argv[++i];
-    };
-    try {
-      if (k == "--input")
-        a.input = value();
-      else if (k == "--scenario")
-        a.scenario = value();
-      else if (k == "--set")
-        a.sets.push_back(value());
-      else if (k == "--config")
-        a.config = value();
-      else if (k == "--csv")
-        a.csv = value();
-      else if (k == "--overlay-video")
-        a.overlay_video = value();
-      else if (k == "--overlay-dir")
-        a.overlay_dir = value();
-      else if (k == "--fps")
-        a.fps = std::stod(value());
-      else if (k == "--max-frames")
-        a.max_frames = std::stol(value());
-      else if (k == "--publish")
-        a.publish.push_back(value());
-      else if (k == "--key")
-        a.key = value();
-      else if (k == "--help" || k == "-h") {
-        std::cout << kUsage << coop::tool::kExitCodesHelp;
-        std::exit(0);
-      } else if (k == "--version") {
-        std::cout << coop::tool::version_line("coop-observe") << "\n";
-        std::exit(0);
-      } else
-        usage_error("unknown option " + k);
-    } catch (const std::logic_error&) {
-      usage_error("bad number for " + k);
-    }
+  while (!words.done()) {
+    const std::string k = words.next();
+    if (k == "--input")
+      a.input = words.value(k);
+    else if (k == "--scenario")
+      a.scenario = words.value(k);
+    else if (k == "--set")
+      a.sets.push_back(words.value(k));
+    else if (k == "--config")
+      a.config = words.value(k);
+    else if (k == "--csv")
+      a.csv = words.value(k);
+    else if (k == "--overlay-video")
+      a.overlay_video = words.value(k);
+    else if (k == "--overlay-dir")
+      a.overlay_dir = words.value(k);
+    else if (k == "--fps")
+      a.fps = coop::tool::parse_positive(k, words.value(k));
+    else if (k == "--max-frames")
+      a.max_frames = coop::tool::parse_integer(k, words.value(k), 1, 1000000000);
+    else if (k == "--publish")
+      a.publish.push_back(words.value(k));
+    else if (k == "--key")
+      a.key = words.value(k);
+    else if (k == "--help" || k == "-h") {
+      std::cout << kUsage << coop::tool::kExitCodesHelp;
+      std::exit(0);
+    } else if (k == "--version") {
+      std::cout << coop::tool::version_line("coop-observe") << "\n";
+      std::exit(0);
+    } else
+      throw coop::tool::UsageError("unknown option " + k);
+  }
+  return a;
+}
+
+Args parse(int argc, char** argv) {
+  coop::tool::Args words(argc, argv);
+  Args a;
+  try {
+    a = parse_words(words);
+  } catch (const coop::tool::UsageError& e) {
+    usage_error(e.what());
   }
   if (a.input.empty()) usage_error("--input is required");
   if (!a.scenario.empty() && !a.config.empty())
     usage_error("give --scenario or --config, not both");
-  if (!(a.fps > 0.0)) usage_error("--fps must be positive");
   if (!a.publish.empty() && a.key.empty()) usage_error("--publish needs --key");
   return a;
 }

@@ -12,6 +12,7 @@
 
 #include "coop/sim/render/scene_renderer.hpp"
 #include "coop/sim/scenario_loader.hpp"
+#include "coop_args.hpp"
 #include "coop_tool.hpp"
 
 namespace {
@@ -39,77 +40,91 @@ coop::sim::WorldSnapshot initial_snapshot(const coop::sim::Scenario& sc) {
   return snap;
 }
 
-}  // namespace
-
-int main(int argc, char** argv) {
+struct Options {
   std::string scenario_path, out_path;
   int eye = -1;
   bool lens = true, noise = true, board = false;
   std::vector<coop::sim::Override> overrides;
-  try {
-    for (int i = 1; i < argc; ++i) {
-      const std::string a = argv[i];
-      auto next = [&]() -> std::string {
-        if (i + 1 >= argc) throw std::invalid_argument(a + " needs a value");
-        return argv[++i];
-      };
-      if (a == "--out")
-        out_path = next();
-      else if (a == "--eye")
-        eye = std::stoi(next());
-      else if (a == "--no-lens")
-        lens = false;
-      else if (a == "--no-noise")
-        noise = false;
-      else if (a == "--checkerboard")
-        board = true;
-      else if (a == "--set")
-        overrides.push_back(coop::sim::parse_override(next()));
-      else if (a == "-h" || a == "--help") {
-        usage();
-        return 0;
-      } else if (a == "--version") {
-        std::printf("%s\n", coop::tool::version_line("coop-render-frame").c_str());
-        return 0;
-      } else if (!a.empty() && a[0] == '-')
-        throw std::invalid_argument("unknown option " + a);
-      else
-        scenario_path = a;
-    }
-    if (scenario_path.empty() || out_path.empty()) {
+};
+
+// Exits 0 for --help/--version.
+Options parse(int argc, char** argv) {
+  coop::tool::Args words(argc, argv);
+  Options o;
+  while (!words.done()) {
+    const std::string a = words.next();
+    if (a == "--out")
+      o.out_path = words.value(a);
+    else if (a == "--eye")
+      o.eye = static_cast<int>(coop::tool::parse_integer(a, words.value(a), 0, 64));
+    else if (a == "--no-lens")
+      o.lens = false;
+    else if (a == "--no-noise")
+      o.noise = false;
+    else if (a == "--checkerboard")
+      o.board = true;
+    else if (a == "--set")
+      o.overrides.push_back(coop::sim::parse_override(words.value(a)));
+    else if (a == "-h" || a == "--help") {
       usage();
-      return 2;
-    }
-    const coop::sim::Scenario sc = coop::sim::load_scenario(scenario_path, overrides);
-    const coop::sim::WorldSnapshot snap = initial_snapshot(sc);
-    coop::sim::render::RenderContext context;
-    coop::sim::render::SceneRenderer renderer(context, sc);
-    if (board) {
-      coop::sim::render::Checkerboard b;
-      b.pose = coop::sim::Pose2{0.5 * sc.arena.width_m, 0.5 * sc.arena.length_m, 0.0};
-      renderer.add_checkerboard(b);
-    }
-    cv::Mat bgr;
-    if (eye >= 0) {
-      if (eye >= static_cast<int>(snap.robots.size()))
-        throw std::invalid_argument("--eye " + std::to_string(eye) + ": the scenario has " +
-                                    std::to_string(snap.robots.size()) + " robots");
-      coop::ImageRgb img = renderer.render_eye(snap, eye);
-      cv::Mat rgb(img.height_px, img.width_px, CV_8UC3, img.rgb.data());
-      cv::cvtColor(rgb, bgr, cv::COLOR_RGB2BGR);
-    } else {
-      coop::sim::render::OverheadOptions opt;
-      opt.lens = lens;
-      opt.noise = noise;
-      bgr = renderer.render_overhead(snap, opt);
-    }
-    if (!cv::imwrite(out_path, bgr)) throw std::runtime_error("cannot write " + out_path);
+      std::exit(0);
+    } else if (a == "--version") {
+      std::printf("%s\n", coop::tool::version_line("coop-render-frame").c_str());
+      std::exit(0);
+    } else if (!a.empty() && a[0] == '-')
+      throw coop::tool::UsageError("unknown option " + a);
+    else
+      o.scenario_path = a;
+  }
+  if (o.scenario_path.empty() || o.out_path.empty())
+    throw coop::tool::UsageError("give SCENARIO.yaml and --out FRAME.png");
+  return o;
+}
+
+cv::Mat render(const Options& o) {
+  const coop::sim::Scenario sc = coop::sim::load_scenario(o.scenario_path, o.overrides);
+  const coop::sim::WorldSnapshot snap = initial_snapshot(sc);
+  coop::sim::render::RenderContext context;
+  coop::sim::render::SceneRenderer renderer(context, sc);
+  if (o.board) {
+    coop::sim::render::Checkerboard b;
+    b.pose = coop::sim::Pose2{0.5 * sc.arena.width_m, 0.5 * sc.arena.length_m, 0.0};
+    renderer.add_checkerboard(b);
+  }
+  cv::Mat bgr;
+  if (o.eye >= 0) {
+    if (o.eye >= static_cast<int>(snap.robots.size()))
+      throw coop::tool::UsageError("--eye " + std::to_string(o.eye) + ": the scenario has " +
+                                   std::to_string(snap.robots.size()) + " robots");
+    coop::ImageRgb img = renderer.render_eye(snap, o.eye);
+    cv::Mat rgb(img.height_px, img.width_px, CV_8UC3, img.rgb.data());
+    cv::cvtColor(rgb, bgr, cv::COLOR_RGB2BGR);
+  } else {
+    coop::sim::render::OverheadOptions opt;
+    opt.lens = o.lens;
+    opt.noise = o.noise;
+    bgr = renderer.render_overhead(snap, opt);
+  }
+  return bgr;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  try {
+    const Options o = parse(argc, argv);
+    const cv::Mat bgr = render(o);
+    if (!cv::imwrite(o.out_path, bgr)) throw std::runtime_error("cannot write " + o.out_path);
     return 0;
+  } catch (const coop::tool::UsageError& e) {
+    std::fprintf(stderr, "coop-render-frame: %s\n", e.what());
+    usage();
+    return coop::tool::kExitUsage;
   } catch (const coop::sim::ScenarioError& e) {
     std::fprintf(stderr, "coop-render-frame: %s\n", e.what());
-    return 1;
+    return coop::tool::kExitUsage;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "coop-render-frame: %s\n", e.what());
-    return 1;
+    return coop::tool::kExitFailed;
   }
 }

@@ -18,6 +18,7 @@
 #include "coop/khepera/khepera_robot.hpp"
 #include "coop/khepera/stop_signal.hpp"
 #include "coop/net/link.hpp"
+#include "coop_args.hpp"
 #include "coop_tool.hpp"
 #include "robot_file.hpp"
 
@@ -188,8 +189,9 @@ int run(const coop::RobotFile& rf) {
 int main(int argc, char** argv) {
   bool check_only = false;
   std::string path;
-  for (int i = 1; i < argc; ++i) {
-    const std::string a = argv[i];
+  coop::tool::Args words(argc, argv);
+  while (!words.done()) {
+    const std::string a = words.next();
     if (a == "--help" || a == "-h") {
       std::cout << kUsage << "Built with " << kLibkhepera << ".\n";
       return 0;

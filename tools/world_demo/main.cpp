@@ -10,6 +10,7 @@
 
 #include "coop/sim/scenario_loader.hpp"
 #include "coop/sim/world.hpp"
+#include "coop_args.hpp"
 #include "coop_tool.hpp"
 
 namespace {
@@ -38,24 +39,10 @@ const char* kUsage =
   std::exit(2);
 }
 
-double parse_number(const std::string& flag, const std::string& text) {
-  try {
-    std::size_t used = 0;
-    const double v = std::stod(text, &used);
-    if (used == text.size() && std::isfinite(v)) return v;
-  } catch (const std::exception&) {
-  }
-  usage_error(flag + " needs a number, got '" + text + "'");
-}
-
-Options parse_args(int argc, char** argv) {
+Options parse_words(coop::tool::Args& words) {
   Options o;
-  for (int i = 1; i < argc; ++i) {
-    const std::string a = argv[i];
-    auto value = [&]() -> std::string {
-      if (i + 1 >= argc) usage_error(a + " needs a value");
-      return argv[++i];
-    };
+  while (!words.done()) {
+    const std::string a = words.next();
     if (a == "--help" || a == "-h") {
       std::cout << kUsage << coop::tool::kExitCodesHelp;
       std::exit(0);
@@ -63,16 +50,14 @@ Options parse_args(int argc, char** argv) {
       std::cout << coop::tool::version_line("coop-world-demo") << "\n";
       std::exit(0);
     } else if (a == "--set") {
-      o.overrides.push_back(parse_override(value()));
+      o.overrides.push_back(parse_override(words.value(a)));
     } else if (a == "--seconds") {
-      o.seconds = parse_number(a, value());
+      o.seconds = coop::tool::parse_number(a, words.value(a));
       if (o.seconds < 0 || o.seconds > 1e6) usage_error("--seconds must be in 0..1e6");
     } else if (a == "--seed") {
-      const double s = parse_number(a, value());
-      if (s < 0 || s != std::floor(s)) usage_error("--seed must be a non-negative integer");
-      o.seed = static_cast<std::uint64_t>(s);
+      o.seed = coop::tool::parse_u64(a, words.value(a));
     } else if (a == "--speed") {
-      o.speed_mps = parse_number(a, value());
+      o.speed_mps = coop::tool::parse_number(a, words.value(a));
     } else if (!a.empty() && a[0] == '-') {
       usage_error("unknown option " + a);
     } else if (o.path.empty()) {
@@ -82,6 +67,15 @@ Options parse_args(int argc, char** argv) {
     }
   }
   return o;
+}
+
+Options parse_args(int argc, char** argv) {
+  coop::tool::Args words(argc, argv);
+  try {
+    return parse_words(words);
+  } catch (const coop::tool::UsageError& e) {
+    usage_error(e.what());
+  }
 }
 
 /// Without a scenario file the defaults leave box and goal at the origin: centre the box and
