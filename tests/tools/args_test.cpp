@@ -69,5 +69,19 @@ TEST(ToolArgs, SplitPairNeedsExactlyTwoHalves) {
   EXPECT_THROW(split_pair("--origin", "1.0", ',', "X,Y"), UsageError);
 }
 
+TEST(ToolArgs, ParseOrFailHandsTheErrorToTheTool) {
+  const char* argv[] = {"tool", "--n", "3x"};
+  std::string failed;
+  const int n = parse_or_fail(
+      3, argv,
+      [](Args& words) {
+        words.next();
+        return static_cast<int>(parse_integer("--n", words.value("--n"), 0, 9));
+      },
+      [&failed](const std::string& message) { failed = message; });
+  EXPECT_EQ(n, 0);
+  EXPECT_EQ(failed, "--n: expected an integer in 0..9, got '3x'");
+}
+
 }  // namespace
 }  // namespace coop::tool

@@ -72,6 +72,7 @@ Args parse_words(coop::tool::Args& words) {
   Args a;
   while (!words.done()) {
     const std::string k = words.next();
+    coop::tool::exit_if_help_or_version(k, "coop-calibrate", kUsage);
     if (k == "--images")
       a.images = words.value(k);
     else if (k == "--pattern")
@@ -95,12 +96,6 @@ Args parse_words(coop::tool::Args& words) {
     else if (k == "--floor-origin") {
       a.origin = parse_point(words.value(k), k);
       a.has_origin = true;
-    } else if (k == "--help" || k == "-h") {
-      std::cout << kUsage << coop::tool::kExitCodesHelp;
-      std::exit(0);
-    } else if (k == "--version") {
-      std::cout << coop::tool::version_line("coop-calibrate") << "\n";
-      std::exit(0);
     } else
       throw coop::tool::UsageError("unknown option " + k);
   }
@@ -108,13 +103,7 @@ Args parse_words(coop::tool::Args& words) {
 }
 
 Args parse(int argc, char** argv) {
-  coop::tool::Args words(argc, argv);
-  Args a;
-  try {
-    a = parse_words(words);
-  } catch (const coop::tool::UsageError& e) {
-    usage_error(e.what());
-  }
+  Args a = coop::tool::parse_or_fail(argc, argv, parse_words, usage_error);
   if (a.images.empty() || a.out.empty() || a.pattern.width == 0 || a.square == 0.0)
     usage_error("--images, --pattern, --square and --out are required");
   if (!a.floor_image.empty() && !a.has_origin) usage_error("--floor-image needs --floor-origin");

@@ -5,12 +5,15 @@
 #include <cerrno>
 #include <cmath>
 #include <cstdint>
+#include <cstdio>
 #include <cstdlib>
 #include <limits>
 #include <stdexcept>
 #include <string>
 #include <utility>
 #include <vector>
+
+#include "coop_tool.hpp"
 
 namespace coop {
 namespace tool {
@@ -87,6 +90,33 @@ inline std::pair<std::string, std::string> split_pair(const std::string& flag,
       text.find(sep, at + 1) != std::string::npos)
     throw UsageError(flag + ": expected " + form + ", got '" + text + "'");
   return {text.substr(0, at), text.substr(at + 1)};
+}
+
+/// --help / -h (usage and the exit codes) and --version, the same in every tool: prints to
+/// standard output and exits 0. Returns for any other word.
+inline void exit_if_help_or_version(const std::string& word, const char* name, const char* usage) {
+  if (word == "--help" || word == "-h") {
+    std::printf("%s%s", usage, kExitCodesHelp);
+  } else if (word == "--version") {
+    std::printf("%s\n", version_line(name).c_str());
+  } else {
+    return;
+  }
+  std::exit(kExitOk);
+}
+
+/// `parse(words)` over argv; a UsageError goes to `fail(message)`, which prints it with the
+/// tool's usage and exits kExitUsage.
+template <class Parse, class Fail>
+auto parse_or_fail(int argc, const char* const* argv, Parse parse, Fail fail) {
+  Args words(argc, argv);
+  decltype(parse(words)) options{};
+  try {
+    options = parse(words);
+  } catch (const UsageError& e) {
+    fail(e.what());
+  }
+  return options;
 }
 
 }  // namespace tool

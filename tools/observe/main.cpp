@@ -62,6 +62,7 @@ Args parse_words(coop::tool::Args& words) {
   Args a;
   while (!words.done()) {
     const std::string k = words.next();
+    coop::tool::exit_if_help_or_version(k, "coop-observe", kUsage);
     if (k == "--input")
       a.input = words.value(k);
     else if (k == "--scenario")
@@ -84,26 +85,14 @@ Args parse_words(coop::tool::Args& words) {
       a.publish.push_back(words.value(k));
     else if (k == "--key")
       a.key = words.value(k);
-    else if (k == "--help" || k == "-h") {
-      std::cout << kUsage << coop::tool::kExitCodesHelp;
-      std::exit(0);
-    } else if (k == "--version") {
-      std::cout << coop::tool::version_line("coop-observe") << "\n";
-      std::exit(0);
-    } else
+    else
       throw coop::tool::UsageError("unknown option " + k);
   }
   return a;
 }
 
 Args parse(int argc, char** argv) {
-  coop::tool::Args words(argc, argv);
-  Args a;
-  try {
-    a = parse_words(words);
-  } catch (const coop::tool::UsageError& e) {
-    usage_error(e.what());
-  }
+  Args a = coop::tool::parse_or_fail(argc, argv, parse_words, usage_error);
   if (a.input.empty()) usage_error("--input is required");
   if (!a.scenario.empty() && !a.config.empty())
     usage_error("give --scenario or --config, not both");

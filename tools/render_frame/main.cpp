@@ -17,14 +17,11 @@
 
 namespace {
 
-void usage() {
-  std::fprintf(stderr,
-               "usage: coop-render-frame SCENARIO.yaml --out FRAME.png [--eye ROBOT_INDEX]\n"
-               "         [--no-lens] [--no-noise] [--checkerboard] [--set key=value]...\n"
-               "Renders the initial scene from the Observer's camera, or from a robot's eye\n"
-               "(--eye, 0-based index in the scenario's robot list).\n%s",
-               coop::tool::kExitCodesHelp);
-}
+const char* kUsage =
+    "usage: coop-render-frame SCENARIO.yaml --out FRAME.png [--eye ROBOT_INDEX]\n"
+    "         [--no-lens] [--no-noise] [--checkerboard] [--set key=value]...\n"
+    "Renders the initial scene from the Observer's camera, or from a robot's eye\n"
+    "(--eye, 0-based index in the scenario's robot list).\n";
 
 coop::sim::WorldSnapshot initial_snapshot(const coop::sim::Scenario& sc) {
   coop::sim::WorldSnapshot snap;
@@ -53,6 +50,7 @@ Options parse(int argc, char** argv) {
   Options o;
   while (!words.done()) {
     const std::string a = words.next();
+    coop::tool::exit_if_help_or_version(a, "coop-render-frame", kUsage);
     if (a == "--out")
       o.out_path = words.value(a);
     else if (a == "--eye")
@@ -65,13 +63,7 @@ Options parse(int argc, char** argv) {
       o.board = true;
     else if (a == "--set")
       o.overrides.push_back(coop::sim::parse_override(words.value(a)));
-    else if (a == "-h" || a == "--help") {
-      usage();
-      std::exit(0);
-    } else if (a == "--version") {
-      std::printf("%s\n", coop::tool::version_line("coop-render-frame").c_str());
-      std::exit(0);
-    } else if (!a.empty() && a[0] == '-')
+    else if (!a.empty() && a[0] == '-')
       throw coop::tool::UsageError("unknown option " + a);
     else
       o.scenario_path = a;
@@ -118,7 +110,7 @@ int main(int argc, char** argv) {
     return 0;
   } catch (const coop::tool::UsageError& e) {
     std::fprintf(stderr, "coop-render-frame: %s\n", e.what());
-    usage();
+    std::fprintf(stderr, "%s", kUsage);
     return coop::tool::kExitUsage;
   } catch (const coop::sim::ScenarioError& e) {
     std::fprintf(stderr, "coop-render-frame: %s\n", e.what());

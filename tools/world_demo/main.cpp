@@ -43,13 +43,8 @@ Options parse_words(coop::tool::Args& words) {
   Options o;
   while (!words.done()) {
     const std::string a = words.next();
-    if (a == "--help" || a == "-h") {
-      std::cout << kUsage << coop::tool::kExitCodesHelp;
-      std::exit(0);
-    } else if (a == "--version") {
-      std::cout << coop::tool::version_line("coop-world-demo") << "\n";
-      std::exit(0);
-    } else if (a == "--set") {
+    coop::tool::exit_if_help_or_version(a, "coop-world-demo", kUsage);
+    if (a == "--set") {
       o.overrides.push_back(parse_override(words.value(a)));
     } else if (a == "--seconds") {
       o.seconds = coop::tool::parse_number(a, words.value(a));
@@ -70,12 +65,7 @@ Options parse_words(coop::tool::Args& words) {
 }
 
 Options parse_args(int argc, char** argv) {
-  coop::tool::Args words(argc, argv);
-  try {
-    return parse_words(words);
-  } catch (const coop::tool::UsageError& e) {
-    usage_error(e.what());
-  }
+  return coop::tool::parse_or_fail(argc, argv, parse_words, usage_error);
 }
 
 /// Without a scenario file the defaults leave box and goal at the origin: centre the box and
