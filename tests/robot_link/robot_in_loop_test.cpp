@@ -35,6 +35,7 @@ TEST(RobotInLoop, TwoCoopRobotProcessesRunAndStopCleanly) {
     EXPECT_TRUE(r.observer.parsed);
     EXPECT_GT(r.observer.accepted, 0u);
     EXPECT_EQ(r.observer.unauthenticated + r.observer.malformed, 0u);
+    EXPECT_EQ(r.observer.lost + r.peers.lost, 0u);  // no link.* faults in the scenario
     EXPECT_GT(r.peers.accepted, 0u);
     EXPECT_GT(r.library.requests, 50u);  // wheel commands and IR reads every tick
     EXPECT_GT(r.library.frames, 0u);
@@ -43,6 +44,24 @@ TEST(RobotInLoop, TwoCoopRobotProcessesRunAndStopCleanly) {
   ASSERT_FALSE(out.trial.transitions.empty());
   EXPECT_EQ(out.trial.transitions.front().transition.from, coop::BehaviorState::kReposition);
   EXPECT_GE(out.trial.trace.samples.size(), 10u);  // the Observer at 2 Hz for 6 s, and the end
+}
+
+TEST(RobotInLoop, TheScenariosLinkFaultsReachTheRobots) {
+  coop::sim::testing::TempFiles files;
+  coop::trial::RealtimeOptions o;
+  o.robot_command = {COOP_ROBOT_ON_SIM};
+  o.work_dir = files.path("robots");
+  o.robot_watchdog_s = 2.0;
+  coop::sim::Scenario sc = short_push(4.0);
+  sc.link.loss = 0.5;
+  const auto out = coop::trial::run_realtime_trial(sc, o);
+  ASSERT_EQ(out.realtime.robots.size(), 2u);
+  for (const auto& r : out.realtime.robots) {
+    ASSERT_TRUE(r.peers.parsed);
+    // Peers send every tick (20 Hz): over 4 s, half of ~80 datagrams lost is far from zero.
+    EXPECT_GT(r.peers.lost, 10u) << r.log_file;
+    EXPECT_GT(r.peers.accepted, 10u) << r.log_file;
+  }
 }
 
 TEST(RobotInLoop, ARobotThatDiesAtStartIsReported) {

@@ -70,6 +70,18 @@ std::string behavior_block(const BehaviorParams& p) {
   return o.str();
 }
 
+// The scenario's link.* faults as robot-file keys: each robot injects them on what it receives,
+// as the in-process trial does.
+std::string link_block(const LinkFaults& f) {
+  if (!f.active()) return "";
+  std::ostringstream o;
+  o.precision(15);
+  o << "link_loss: " << f.loss << "\nlink_duplicate: " << f.duplicate
+    << "\nlink_reorder: " << f.reorder << "\nlink_delay_s: " << f.delay_s
+    << "\nlink_reorder_hold_s: " << f.reorder_hold_s << "\n";
+  return o.str();
+}
+
 struct RobotEndpoints {
   std::uint16_t observer_port, peer_port;
 };
@@ -96,7 +108,7 @@ std::string robot_file_text(const sim::Scenario& sc, std::size_t i,
     << "initial_state: " << (docked ? "reposition" : "search") << "\n"
     << "marker_rgb: " << int(rc.top_led.r) << ", " << int(rc.top_led.g) << ", " << int(rc.top_led.b)
     << "\ncamera: on\nwatchdog_s: " << watchdog_s << "\n"
-    << behavior_block(sc.behavior);
+    << link_block(sc.link) << behavior_block(sc.behavior);
   return o.str();
 }
 
