@@ -102,6 +102,30 @@ TEST(NetObserverFeed, PublisherToReaderStampsOnReaderClock) {
   EXPECT_EQ(feed.stats().dropped(), 0u);
 }
 
+TEST(ObserverPublisher, RepeatsTheLatestFrameWithItsCaptureStampWhenDue) {
+  FakeClock observer_clock, robot_clock;
+  NetObserverFeed feed(loopback(), key_a(), robot_clock.fn());
+  ObserverPublisher pub({feed.local_endpoint()}, key_a(), observer_clock.fn());
+  EXPECT_EQ(pub.repeat_if_due(0.05), 0);  // nothing published yet
+  observer_clock.now_s = 10.0;
+  robot_clock.now_s = 3.0;
+  ASSERT_EQ(pub.publish(frame(1, 10.0)), 1);
+  observer_clock.now_s = 10.04;
+  EXPECT_EQ(pub.repeat_if_due(0.05), 0);  // not yet due
+  observer_clock.now_s = 10.06;
+  robot_clock.now_s = 3.06;
+  EXPECT_EQ(pub.repeat_if_due(0.05), 1);
+  EXPECT_EQ(pub.sent(), 2u);
+  ASSERT_TRUE(eventually([&] {
+    feed.poll();
+    return feed.stats().accepted == 2;
+  }));
+  const ObserverPoints p = feed.latest();
+  EXPECT_EQ(p.marker_a.x_px, 11.0);
+  // The repeat says when the frame was captured, not when it was re-sent.
+  EXPECT_NEAR(observer_age_s(p, 3.06), 0.06, 1e-6);
+}
+
 TEST(NetObserverFeed, LossDuplicationReorderingGarbageWrongKey) {
   FakeClock clock;
   NetObserverFeed feed(loopback(), key_a(), clock.fn());

@@ -125,12 +125,24 @@ ObserverPublisher::ObserverPublisher(std::vector<Endpoint> destinations, const K
       session_(random_session()) {}
 
 int ObserverPublisher::publish(const ObserverPoints& points) {
+  last_ = points;
+  have_last_ = true;
+  return send(points);
+}
+
+int ObserverPublisher::repeat_if_due(double period_s) {
+  if (!have_last_ || clock_() - last_send_s_ < period_s) return 0;
+  return send(last_);
+}
+
+int ObserverPublisher::send(const ObserverPoints& points) {
   Message m;
   m.type = PayloadType::kObserverPoints;
   m.sender_id = sender_id_;
   m.session = session_;
   m.seq = ++seq_;
   const double now_s = clock_();
+  last_send_s_ = now_s;
   m.send_time_us = to_us(now_s);
   m.points = points;
   const double age_s = now_s - points.stamp_s;

@@ -315,7 +315,10 @@ class RealtimeTrial {
   // One physics step with what falls due on it; true when the trial is over.
   bool step(robot_link::RobotLinkServer& server, net::ObserverPublisher& publisher,
             const net::Clock& wall) {
-    if (frames_.due(steps_)) observer_frame(server.world_mutex(), publisher, wall);
+    if (frames_.due(steps_))
+      observer_frame(server.world_mutex(), publisher, wall);
+    else if (!observer_silent(world_.time_s()))
+      publisher.repeat_if_due(1.0 / sc_.timing.control_hz);  // as the in-process link repeats
     sim::WorldSnapshot snap;
     {
       std::lock_guard<std::mutex> lock(server.world_mutex());

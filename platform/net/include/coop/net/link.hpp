@@ -92,7 +92,8 @@ class NetObserverFeed : public ObserverFeed {
   std::uint32_t only_from_ = 0;
 };
 
-/// The Observer host's sender: one datagram per frame to every destination.
+/// The Observer host's sender: one datagram per frame to every destination (and, if asked,
+/// repeats of the latest frame in between).
 class ObserverPublisher {
  public:
   /// `clock` is the publisher's clock; points.stamp_s passed to publish() must be on it.
@@ -105,9 +106,15 @@ class ObserverPublisher {
   /// Sends the frame's points (stamp_s = capture time on the publisher's clock). Returns the
   /// number of destinations the kernel accepted it for. Never blocks.
   int publish(const ObserverPoints& points);
+  /// Sends the last published points again (same capture stamp, new sequence number) once
+  /// `period_s` has passed since the last send: over a lossy link a lost frame is replaced
+  /// before the robots' points grow stale. Returns 0 when nothing was due.
+  int repeat_if_due(double period_s);
   std::uint32_t sent() const { return seq_; }
 
  private:
+  int send(const ObserverPoints& points);
+
   UdpSocket socket_;
   std::vector<Endpoint> destinations_;
   Key key_;
@@ -115,6 +122,9 @@ class ObserverPublisher {
   std::uint16_t sender_id_;
   std::uint32_t session_;
   std::uint32_t seq_ = 0;
+  ObserverPoints last_;
+  bool have_last_ = false;
+  double last_send_s_ = 0.0;
 };
 
 /// A robot's status link (implements PeerLink): sends its flag to every peer when it changes
