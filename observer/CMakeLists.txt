@@ -6,7 +6,7 @@ find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs videoio calib3d)
 file(GLOB observer_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
 add_library(coop_observer STATIC ${observer_sources})
 add_library(coop::observer ALIAS coop_observer)
-target_include_directories(coop_observer PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-# ObserverConfig lives in the (header-only) scenario contract.
-target_link_libraries(coop_observer PUBLIC coop::platform coop::sim_headers ${OpenCV_LIBS}
+target_include_directories(coop_observer PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
+# ObserverConfig still lives in the scenario (moved into observer/ by the next commit).
+target_link_libraries(coop_observer PUBLIC coop::platform coop::scenario ${OpenCV_LIBS}
                                     PRIVATE coop::options)

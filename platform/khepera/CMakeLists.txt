@@ -10,7 +10,7 @@ endif()
 find_package(Threads REQUIRED)
 add_library(coop_platform_khepera STATIC src/khepera_robot.cpp src/stop_signal.cpp)
 add_library(coop::platform_khepera ALIAS coop_platform_khepera)
-target_include_directories(coop_platform_khepera PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_include_directories(coop_platform_khepera PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
 target_link_libraries(coop_platform_khepera PUBLIC coop::platform coop_libkhepera Threads::Threads
                                             PRIVATE coop::options)
 target_compile_definitions(coop_platform_khepera PUBLIC

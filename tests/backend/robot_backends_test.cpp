@@ -8,7 +8,7 @@
 
 #include "backend_suite.hpp"
 #include "coop/khepera/khepera_robot.hpp"
-#include "coop/platform/mock_robot.hpp"
+#include "coop/mock/mock_robot.hpp"
 #include "fake_control.hpp"
 #include "fake_faults.hpp"
 

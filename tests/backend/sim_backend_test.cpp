@@ -2,7 +2,7 @@
 #include <memory>
 
 #include "backend_suite.hpp"
-#include "coop/platform/sim/backend.hpp"
+#include "coop/platform_sim/backend.hpp"
 #include "coop/sim/scenario_loader.hpp"
 
 namespace coop {

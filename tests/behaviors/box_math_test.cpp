@@ -4,7 +4,7 @@
 #include <cmath>
 
 #include "coop/behaviors/box_math.hpp"
-#include "coop/platform/mock_robot.hpp"
+#include "coop/mock/mock_robot.hpp"
 
 namespace coop {
 namespace {

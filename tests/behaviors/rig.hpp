@@ -6,7 +6,7 @@
 #include <string>
 
 #include "coop/behaviors/controller.hpp"
-#include "coop/platform/mock_robot.hpp"
+#include "coop/mock/mock_robot.hpp"
 
 namespace coop {
 namespace test {

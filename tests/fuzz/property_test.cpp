@@ -12,7 +12,7 @@
 #include <sstream>
 
 #include "coop/platform/link_faults.hpp"
-#include "coop/scenario/key_ranges.hpp"
+#include "coop/sim/key_ranges.hpp"
 #include "coop/sim/scenario_loader.hpp"
 #include "exercise.hpp"
 

@@ -3,7 +3,7 @@
 
 #include <cmath>
 
-#include "coop/scenario/camera_model.hpp"
+#include "coop/sim/camera_model.hpp"
 
 namespace coop::sim {
 namespace {

@@ -7,7 +7,7 @@
 #include <fstream>
 #include <sstream>
 
-#include "coop/scenario/key_ranges.hpp"
+#include "coop/sim/key_ranges.hpp"
 #include "coop/sim/scenario_loader.hpp"
 
 namespace coop::sim {

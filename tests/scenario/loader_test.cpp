@@ -1,7 +1,7 @@
 // Loading: defaults, units, extends merging, overrides.
 #include <gtest/gtest.h>
 
-#include "coop/scenario/camera_model.hpp"
+#include "coop/sim/camera_model.hpp"
 #include "coop/sim/scenario_loader.hpp"
 #include "temp_files.hpp"
 

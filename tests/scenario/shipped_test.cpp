@@ -6,7 +6,7 @@
 #include <filesystem>
 #include <iostream>
 
-#include "coop/scenario/camera_model.hpp"
+#include "coop/sim/camera_model.hpp"
 #include "coop/sim/scenario_loader.hpp"
 
 namespace coop::sim {

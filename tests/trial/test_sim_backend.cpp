@@ -2,7 +2,7 @@
 // rate, the in-process status board.
 #include <gtest/gtest.h>
 
-#include "coop/platform/sim/backend.hpp"
+#include "coop/platform_sim/backend.hpp"
 #include "coop/platform/units.hpp"
 #include "coop/sim/scenario_loader.hpp"
 

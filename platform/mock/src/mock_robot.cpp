@@ -1,4 +1,4 @@
-#include "coop/platform/mock_robot.hpp"
+#include "coop/mock/mock_robot.hpp"
 
 #include <algorithm>
 #include <cmath>

@@ -1,4 +1,4 @@
-#include "coop/platform/sim/backend.hpp"
+#include "coop/platform_sim/backend.hpp"
 
 #include <algorithm>
 #include <stdexcept>

@@ -1,4 +1,4 @@
-#include "coop/platform/sim/faulty_links.hpp"
+#include "coop/platform_sim/faulty_links.hpp"
 
 namespace coop::platform_sim {
 

@@ -10,7 +10,7 @@
 
 #include <opencv2/calib3d.hpp>
 
-#include "coop/scenario/camera_model.hpp"
+#include "coop/sim/camera_model.hpp"
 #include "coop/sim/geometry.hpp"
 
 namespace coop::sim::render {

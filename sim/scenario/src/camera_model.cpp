@@ -1,4 +1,4 @@
-#include "coop/scenario/camera_model.hpp"
+#include "coop/sim/camera_model.hpp"
 
 #include <cmath>
 

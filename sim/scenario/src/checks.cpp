@@ -3,9 +3,9 @@
 #include <sstream>
 #include <string>
 
-#include "coop/scenario/camera_model.hpp"
-#include "coop/scenario/clearance.hpp"
-#include "coop/scenario/key_ranges.hpp"
+#include "coop/sim/camera_model.hpp"
+#include "coop/sim/clearance.hpp"
+#include "coop/sim/key_ranges.hpp"
 #include "decode.hpp"
 #include "reader.hpp"
 

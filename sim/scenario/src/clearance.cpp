@@ -1,4 +1,4 @@
-#include "coop/scenario/clearance.hpp"
+#include "coop/sim/clearance.hpp"
 
 #include <algorithm>
 #include <cmath>

@@ -7,7 +7,7 @@
 #include <cmath>
 #include <string>
 
-#include "coop/scenario/camera_model.hpp"
+#include "coop/sim/camera_model.hpp"
 
 #include "coop/behaviors/params.hpp"
 

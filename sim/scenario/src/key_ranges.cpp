@@ -1,4 +1,4 @@
-#include "coop/scenario/key_ranges.hpp"
+#include "coop/sim/key_ranges.hpp"
 
 #include <algorithm>
 #include <sstream>

@@ -7,7 +7,7 @@
 #include <map>
 #include <sstream>
 
-#include "coop/scenario/clearance.hpp"
+#include "coop/sim/clearance.hpp"
 #include "coop/trial/rng.hpp"
 
 namespace coop::trial {
