@@ -12,8 +12,7 @@ namespace {
   throw std::runtime_error(path + ": key '" + key + "': " + what);
 }
 
-sim::HsvRange read_range(const cv::FileNode& node, const std::string& path,
-                         const std::string& key) {
+HsvRange read_range(const cv::FileNode& node, const std::string& path, const std::string& key) {
   if (!node.isSeq() || node.size() != 6)
     fail(path, key, "needs [h_min, h_max, s_min, s_max, v_min, v_max]");
   int v[6];
@@ -21,16 +20,16 @@ sim::HsvRange read_range(const cv::FileNode& node, const std::string& path,
     if (!node[i].isInt()) fail(path, key, "values must be integers");
     v[i] = static_cast<int>(node[i]);
   }
-  return sim::HsvRange{v[0], v[1], v[2], v[3], v[4], v[5]};
+  return HsvRange{v[0], v[1], v[2], v[3], v[4], v[5]};
 }
 
-void write_range(cv::FileStorage& fs, const std::string& key, const sim::HsvRange& r) {
+void write_range(cv::FileStorage& fs, const std::string& key, const HsvRange& r) {
   fs << key << "[:" << r.h_min << r.h_max << r.s_min << r.s_max << r.v_min << r.v_max << "]";
 }
 
 }  // namespace
 
-sim::ObserverConfig load_observer_config(const std::string& path) {
+ObserverConfig load_observer_config(const std::string& path) {
   cv::FileStorage fs;
   try {
     fs.open(path, cv::FileStorage::READ);
@@ -38,7 +37,7 @@ sim::ObserverConfig load_observer_config(const std::string& path) {
     throw std::runtime_error(path + ": not a YAML/JSON config: " + e.what());
   }
   if (!fs.isOpened()) throw std::runtime_error(path + ": cannot open");
-  sim::ObserverConfig c;
+  ObserverConfig c;
   if (!fs["red"].empty()) c.red = read_range(fs["red"], path, "red");
   if (!fs["green"].empty()) c.green = read_range(fs["green"], path, "green");
   if (!fs["min_blob_area_px"].empty()) {
@@ -60,7 +59,7 @@ sim::ObserverConfig load_observer_config(const std::string& path) {
   return c;
 }
 
-void save_observer_config(const sim::ObserverConfig& c, const std::string& path) {
+void save_observer_config(const ObserverConfig& c, const std::string& path) {
   cv::FileStorage fs(path, cv::FileStorage::WRITE);
   if (!fs.isOpened()) throw std::runtime_error(path + ": cannot open for writing");
   write_range(fs, "red", c.red);

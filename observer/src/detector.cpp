@@ -20,7 +20,7 @@ PixelPoint to_pixel_point(const Blob& blob) {
   return p;
 }
 
-void check_range(const sim::HsvRange& r, const std::string& name) {
+void check_range(const HsvRange& r, const std::string& name) {
   auto bad = [&](const std::string& what) {
     throw std::invalid_argument("observer: colour range '" + name + "': " + what);
   };
@@ -30,7 +30,7 @@ void check_range(const sim::HsvRange& r, const std::string& name) {
   if (r.v_min < 0 || r.v_max > 255 || r.v_min > r.v_max) bad("value not 0 <= min <= max <= 255");
 }
 
-bool in_hue(const sim::HsvRange& r, int h) {
+bool in_hue(const HsvRange& r, int h) {
   return r.h_min <= r.h_max ? (h >= r.h_min && h <= r.h_max) : (h >= r.h_min || h <= r.h_max);
 }
 
@@ -128,7 +128,7 @@ ObserverPoints Detections::points() const {
   return out;
 }
 
-void hsv_mask(const cv::Mat& hsv, const sim::HsvRange& r, cv::Mat& mask, cv::Mat& scratch) {
+void hsv_mask(const cv::Mat& hsv, const HsvRange& r, cv::Mat& mask, cv::Mat& scratch) {
   if (r.h_min <= r.h_max) {
     cv::inRange(hsv, cv::Scalar(r.h_min, r.s_min, r.v_min), cv::Scalar(r.h_max, r.s_max, r.v_max),
                 mask);
@@ -140,7 +140,7 @@ void hsv_mask(const cv::Mat& hsv, const sim::HsvRange& r, cv::Mat& mask, cv::Mat
   cv::bitwise_or(mask, scratch, mask);
 }
 
-Detector::Detector(sim::ObserverConfig config, DetectorOptions options)
+Detector::Detector(ObserverConfig config, DetectorOptions options)
     : config_(std::move(config)), options_(options) {
   check_range(config_.red, "red");
   check_range(config_.green, "green");
@@ -149,13 +149,13 @@ Detector::Detector(sim::ObserverConfig config, DetectorOptions options)
   if (!(config_.min_blob_area_px >= 0.0))
     throw std::invalid_argument("observer: min_blob_area_px must be >= 0");
 
-  std::vector<sim::HsvRange> classes = {config_.red, config_.green};
+  std::vector<HsvRange> classes = {config_.red, config_.green};
   for (const auto& rc : config_.robot_colours) classes.push_back(rc.second);
   groups_.resize((classes.size() + 7) / 8);
   for (std::size_t k = 0; k < classes.size(); ++k) {
     ClassGroup& g = groups_[k / 8];
     const auto bit = static_cast<std::uint8_t>(1u << (k % 8));
-    const sim::HsvRange& r = classes[k];
+    const HsvRange& r = classes[k];
     for (int i = 0; i < 256; ++i) {
       if (in_hue(r, i)) g.h[i] |= bit;
       if (i >= r.s_min && i <= r.s_max) g.s[i] |= bit;

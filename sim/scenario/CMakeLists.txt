@@ -13,4 +13,4 @@ add_library(coop_scenario STATIC
   src/loader.cpp)
 add_library(coop::scenario ALIAS coop_scenario)
 target_include_directories(coop_scenario PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
-target_link_libraries(coop_scenario PUBLIC coop::platform coop::behaviors PRIVATE yaml-cpp coop::options)
+target_link_libraries(coop_scenario PUBLIC coop::platform coop::behaviors coop::observer_config PRIVATE yaml-cpp coop::options)

@@ -28,9 +28,9 @@ coop::sim::Scenario crowd(int robots) {
   sc.floor.bumps.clear();
   sc.experiment.randomise = coop::sim::Randomisation{};
   sc.experiment.time_limit_s = 30.0;
-  sc.observer.mode = sc.eye.mode = coop::sim::SensingMode::kProjected;
-  sc.observer.rate_hz = 1.0 / 60.0;  // no frame but the first and the last
-  sc.box.pose = {18.8, 19.0, 0.0};   // beyond the robots' grid
+  sc.experiment.observer.mode = sc.eye.mode = coop::sim::SensingMode::kProjected;
+  sc.experiment.observer.rate_hz = 1.0 / 60.0;  // no frame but the first and the last
+  sc.box.pose = {18.8, 19.0, 0.0};              // beyond the robots' grid
   const int side = static_cast<int>(std::ceil(std::sqrt(robots)));
   sc.robots.clear();
   for (int i = 0; i < robots; ++i) {

@@ -78,7 +78,7 @@ ChildResult run_in_child(const std::vector<coop::sim::Override>& overrides, int 
       r.eye_frames = out.eye_frames;
       r.steps = static_cast<double>(out.physics_steps);
       r.success = out.record.outcome == coop::trial::Outcome::kSuccess ? 1 : 0;
-      r.obs_hz = sc.observer.rate_hz;
+      r.obs_hz = sc.experiment.observer.rate_hz;
       r.ok = 1;
     } catch (...) {
       r.ok = 0;

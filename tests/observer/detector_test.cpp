@@ -96,7 +96,7 @@ TEST(Detector, RedHueWrapsAroundZero) {
   cv::Mat img = blank(640, 480);
   fill_square(img, {100, 100}, 20, 0, kRed);      // hue just above 0
   fill_square(img, {400, 300}, 20, 0, kDeepRed);  // hue just below 180
-  sim::ObserverConfig wrap = test_config();
+  observer::ObserverConfig wrap = test_config();
   ASSERT_GT(wrap.red.h_min, wrap.red.h_max);
   Detector det(wrap);
   Detections d = det.detect(img);
@@ -104,7 +104,7 @@ TEST(Detector, RedHueWrapsAroundZero) {
   EXPECT_TRUE(d.marker_b.valid);
   EXPECT_EQ(d.red_candidates, 2);
 
-  sim::ObserverConfig low_only = wrap;
+  observer::ObserverConfig low_only = wrap;
   low_only.red.h_min = 0;  // [0, 10] no longer wraps: the deep red is gone
   Detector det2(low_only);
   d = det2.detect(img);
@@ -243,7 +243,7 @@ TEST(Detector, SmallFramesAreProcessedAtFullResolution) {
 }
 
 TEST(Detector, RejectsBadConfigAndBadImages) {
-  sim::ObserverConfig c = test_config();
+  observer::ObserverConfig c = test_config();
   c.green.s_min = 300;
   EXPECT_THROW(Detector{c}, std::invalid_argument);
   c = test_config();

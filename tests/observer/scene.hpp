@@ -8,7 +8,7 @@
 #include <opencv2/core.hpp>
 #include <opencv2/imgproc.hpp>
 
-#include "coop/sim/scenario.hpp"
+#include "coop/observer/config.hpp"
 
 namespace coop::observer::testing {
 
@@ -20,10 +20,10 @@ inline const cv::Scalar kBlue(255, 40, 40);     // robot 1's top LED
 inline const cv::Scalar kYellow(30, 230, 230);  // robot 2's top LED
 inline const cv::Scalar kDark(40, 40, 40);      // a robot's body
 
-inline sim::ObserverConfig test_config() {
-  sim::ObserverConfig c;
-  c.robot_colours = {{1, sim::HsvRange{110, 130, 120, 255, 70, 255}},
-                     {2, sim::HsvRange{25, 35, 120, 255, 70, 255}}};
+inline observer::ObserverConfig test_config() {
+  observer::ObserverConfig c;
+  c.robot_colours = {{1, observer::HsvRange{110, 130, 120, 255, 70, 255}},
+                     {2, observer::HsvRange{25, 35, 120, 255, 70, 255}}};
   c.min_blob_area_px = 30.0;
   return c;
 }

@@ -82,9 +82,10 @@ TEST(CoopObserve, ThresholdsFromAConfigFile) {
   cv::Mat img = blank(320, 240);
   cv::rectangle(img, cv::Point(100, 100), cv::Point(130, 130), kGreen, cv::FILLED);
   ASSERT_TRUE(cv::imwrite((dir.path / "a.png").string(), img));
-  sim::ObserverConfig c;
-  c.green = sim::HsvRange{100, 120, 120, 255, 70, 255};  // blue-ish: the green goal is not seen
-  c.robot_colours = {{4, sim::HsvRange{45, 85, 120, 255, 70, 255}}};  // "robot 4" is green
+  observer::ObserverConfig c;
+  // Blue-ish: the green goal is not seen.
+  c.green = observer::HsvRange{100, 120, 120, 255, 70, 255};
+  c.robot_colours = {{4, observer::HsvRange{45, 85, 120, 255, 70, 255}}};  // "robot 4" is green
   save_observer_config(c, (dir.path / "obs.yaml").string());
   const fs::path csv = dir.path / "out.csv";
   ASSERT_EQ(run(std::string(COOP_OBSERVE_BIN) + " --input " + dir.path.string() + " --config " +
@@ -113,14 +114,14 @@ TEST(CoopObserve, UnreadableInputsFailWithNonZeroExit) {
 
 TEST(ConfigFile, RoundTripAndErrorsNameTheKey) {
   TempDir dir("coop_observer_cfg_io");
-  sim::ObserverConfig c;
-  c.red = sim::HsvRange{172, 8, 100, 255, 60, 250};
+  observer::ObserverConfig c;
+  c.red = observer::HsvRange{172, 8, 100, 255, 60, 250};
   c.min_blob_area_px = 55;
-  c.robot_colours = {{1, sim::HsvRange{110, 130, 120, 255, 70, 255}},
-                     {2, sim::HsvRange{20, 30, 100, 255, 70, 255}}};
+  c.robot_colours = {{1, observer::HsvRange{110, 130, 120, 255, 70, 255}},
+                     {2, observer::HsvRange{20, 30, 100, 255, 70, 255}}};
   const std::string path = (dir.path / "c.yaml").string();
   save_observer_config(c, path);
-  const sim::ObserverConfig back = load_observer_config(path);
+  const observer::ObserverConfig back = load_observer_config(path);
   EXPECT_EQ(back.red.h_min, 172);
   EXPECT_EQ(back.red.h_max, 8);
   EXPECT_EQ(back.red.v_max, 250);

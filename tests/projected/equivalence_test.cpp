@@ -70,7 +70,7 @@ std::vector<WorldSnapshot> snapshots(const Scenario& sc) {
   const WorldSnapshot start = world.snapshot();
   out.push_back(start);
   Scenario fast = sc;
-  fast.observer.mode = fast.eye.mode = SensingMode::kProjected;
+  fast.experiment.observer.mode = fast.eye.mode = SensingMode::kProjected;
   trial::TrialOptions opt;
   const trial::TrialOutput run = trial::run_trial(fast, opt);
   const auto& samples = run.trace.samples;

@@ -16,8 +16,8 @@ TEST_P(ScenarioFile, ObserverThresholdsFindMarkersAndGoal) {
   const Scenario sc = load_scenario("scenarios/" + GetParam());
   SceneRenderer r(context(), sc);
   const cv::Mat frame = r.render_overhead(snapshot_of(sc));
-  const HsvRange& red = sc.observer.red;
-  const HsvRange& green = sc.observer.green;
+  const observer::HsvRange& red = sc.observer.red;
+  const observer::HsvRange& green = sc.observer.green;
   const double min_area = sc.observer.min_blob_area_px;
   const auto reds = blobs(hsv_mask(frame, red.h_min, red.h_max, red.s_min, red.v_min), min_area);
   const auto greens =

@@ -107,10 +107,11 @@ timing: {physics_hz: 200, control_hz: 10}
   EXPECT_EQ(s.robots[0].id, 0);  // defaults to the list index
   EXPECT_EQ(s.robots[1].id, 7);
   EXPECT_EQ(s.observer.red.h_min, 175);
-  EXPECT_EQ(s.observer.red.s_min, ObserverConfig{}.red.s_min);  // unspecified: the default red
+  // Unspecified: the default red.
+  EXPECT_EQ(s.observer.red.s_min, observer::ObserverConfig{}.red.s_min);
   ASSERT_EQ(s.observer.robot_colours.size(), 1u);
   EXPECT_EQ(s.observer.robot_colours[0].first, 7);
-  EXPECT_TRUE(s.observer.use_network);
+  EXPECT_TRUE(s.experiment.observer.use_network);
   EXPECT_DOUBLE_EQ(s.behavior.d1d2_threshold_px, 33.0);
   EXPECT_EQ(s.behavior.jerk_pulses, 5);
   EXPECT_EQ(s.experiment.seed, 18446744073709551615ull);

@@ -19,11 +19,9 @@
 #include "coop/net/link.hpp"
 #include "coop/observer/config_io.hpp"
 #include "coop/observer/detector.hpp"
-#include "source.hpp"
-#ifdef COOP_HAVE_SCENARIO
 #include "coop/sim/scenario_loader.hpp"
 #include "coop_tool.hpp"
-#endif
+#include "source.hpp"
 
 namespace {
 
@@ -108,21 +106,17 @@ Args parse(int argc, char** argv) {
   return a;
 }
 
-sim::ObserverConfig thresholds(const Args& a) {
+observer::ObserverConfig thresholds(const Args& a) {
   if (!a.config.empty()) return observer::load_observer_config(a.config);
   if (!a.scenario.empty()) {
-#ifdef COOP_HAVE_SCENARIO
     std::vector<sim::Override> overrides;
     for (const std::string& s : a.sets) overrides.push_back(sim::parse_override(s));
     return sim::load_scenario(a.scenario, overrides).observer;
-#else
-    throw std::runtime_error("this build has no scenario loader: use --config");
-#endif
   }
-  return sim::ObserverConfig{};
+  return observer::ObserverConfig{};
 }
 
-void write_header(std::ostream& out, const sim::ObserverConfig& c) {
+void write_header(std::ostream& out, const observer::ObserverConfig& c) {
   out << "frame,time_s";
   for (const char* p : {"a", "b", "goal"})
     out << "," << p << "_x," << p << "_y," << p << "_valid," << p << "_area";
@@ -142,7 +136,7 @@ void write_blob(std::ostream& out, const observer::Blob& b) {
 }
 
 int run(const Args& a) {
-  const sim::ObserverConfig config = thresholds(a);
+  const observer::ObserverConfig config = thresholds(a);
   observer::Detector detector(config);
   auto source = observe::FrameSource::open(a.input, a.fps);
 

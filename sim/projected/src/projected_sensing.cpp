@@ -229,7 +229,7 @@ observer::Detections ProjectedObserver::detect(const WorldSnapshot& snap, std::u
   std::vector<observer::Blob> red;
   measure(snap, d, red);
   // The pixel pipeline's error on noisy, resampled frames, drawn in a fixed order.
-  const double sd = scenario_.observer.projected_noise_px;
+  const double sd = scenario_.experiment.observer.projected_noise_px;
   std::normal_distribution<double> noise(0.0, sd > 0 ? sd : 1.0);
   auto jitter = [&](observer::Blob& b) {
     const double dx = noise(rng_);

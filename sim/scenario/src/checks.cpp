@@ -154,10 +154,11 @@ struct Checker {
 
   void timing() const {
     const double physics = s.timing.physics_hz;
-    const std::pair<const char*, double> rates[] = {{"timing.control_hz", s.timing.control_hz},
-                                                    {"observer.rate_hz", s.observer.rate_hz},
-                                                    {"overhead.rate_hz", s.overhead.rate_hz},
-                                                    {"eye.rate_hz", s.eye.rate_hz}};
+    const std::pair<const char*, double> rates[] = {
+        {"timing.control_hz", s.timing.control_hz},
+        {"observer.rate_hz", s.experiment.observer.rate_hz},
+        {"overhead.rate_hz", s.overhead.rate_hz},
+        {"eye.rate_hz", s.eye.rate_hz}};
     for (const auto& [key, hz] : rates) {
       if (hz > physics) {
         error(key, "rate " + fmt(hz) + " Hz exceeds the physics rate " + fmt(physics) +

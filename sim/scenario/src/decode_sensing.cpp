@@ -103,7 +103,7 @@ void read_eye(MapReader& top, EyeCameraConfig& eye) {
   r.finish();
 }
 
-void read_hsv(const Node& node, const std::string& path, HsvRange& hsv) {
+void read_hsv(const Node& node, const std::string& path, observer::HsvRange& hsv) {
   MapReader r(node, path);
   r.integer("h_min", hsv.h_min);
   r.integer("h_max", hsv.h_max);
@@ -117,7 +117,7 @@ void read_hsv(const Node& node, const std::string& path, HsvRange& hsv) {
   if (hsv.v_min > hsv.v_max) fail(locate(node, "v_min"), path + ".v_min", "v_min exceeds v_max");
 }
 
-void read_observer(MapReader& top, ObserverConfig& obs) {
+void read_observer(MapReader& top, observer::ObserverConfig& obs, ObserverRunConfig& run) {
   MapReader r(or_empty(top.take("observer")), "observer");
   if (const Node* n = r.take("red")) read_hsv(*n, "observer.red", obs.red);
   if (const Node* n = r.take("green")) read_hsv(*n, "observer.green", obs.green);
@@ -133,16 +133,16 @@ void read_observer(MapReader& top, ObserverConfig& obs) {
       id_node.scalar = entry.key;
       id_node.where = entry.key_where;
       const int id = to_integer(id_node, path, table_bounds("observer.robot_colours.*"));
-      HsvRange hsv;
+      observer::HsvRange hsv;
       read_hsv(entry, path, hsv);
       obs.robot_colours.emplace_back(id, hsv);
     }
   }
   r.number("min_blob_area_px", obs.min_blob_area_px);
-  r.number("rate_hz", obs.rate_hz);
-  r.boolean("use_network", obs.use_network);
-  read_mode(r, obs.mode);
-  r.number("projected_noise_px", obs.projected_noise_px);
+  r.number("rate_hz", run.rate_hz);
+  r.boolean("use_network", run.use_network);
+  read_mode(r, run.mode);
+  r.number("projected_noise_px", run.projected_noise_px);
   r.finish();
 }
 
@@ -258,7 +258,7 @@ void decode_sensing(const Node& root, Scenario& out) {
   MapReader top(root, "");
   read_overhead(top, out.arena, out.overhead);
   read_eye(top, out.eye);
-  read_observer(top, out.observer);
+  read_observer(top, out.observer, out.experiment.observer);
   read_behavior(top, out.behavior);
   read_experiment(top, out.experiment);
   read_timing(top, out.timing);

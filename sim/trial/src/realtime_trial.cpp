@@ -445,7 +445,7 @@ class RealtimeTrial {
   sim::World world_;
   sim::render::SceneRenderer renderer_;
   observer::Detector detector_;
-  StepSchedule frames_{sc_.timing.physics_hz, sc_.observer.rate_hz};
+  StepSchedule frames_{sc_.timing.physics_hz, sc_.experiment.observer.rate_hz};
 
   net::Key key_;
   std::vector<RobotEndpoints> ports_;

@@ -100,7 +100,7 @@ TrialOutput run_trial(const sim::Scenario& scenario, const TrialOptions& opt) {
 
   sim::World world(sc, derive_seed(seed, kWorld));
   const bool media = !opt.media_stem.empty();
-  const bool projected_observer = sc.observer.mode == sim::SensingMode::kProjected;
+  const bool projected_observer = sc.experiment.observer.mode == sim::SensingMode::kProjected;
   const bool projected_eye = sc.eye.mode == sim::SensingMode::kProjected;
   // The renderer (and its GL context) only when something is drawn.
   std::unique_ptr<sim::render::SceneRenderer> renderer;
@@ -124,7 +124,7 @@ TrialOutput run_trial(const sim::Scenario& scenario, const TrialOptions& opt) {
   std::vector<int> ids;
   for (const sim::RobotConfig& rc : sc.robots) ids.push_back(rc.id);
   std::unique_ptr<net::LoopbackNetwork> network;
-  if (sc.observer.use_network)
+  if (sc.experiment.observer.use_network)
     network = std::make_unique<net::LoopbackNetwork>(ids, [&world] { return world.time_s(); });
   // Injected link faults: on the UDP readers, or on datagram versions of the in-process boards.
   // Without faults the boards are used as they are, so the trial's bytes do not change.
@@ -195,7 +195,7 @@ TrialOutput run_trial(const sim::Scenario& scenario, const TrialOptions& opt) {
   fill_record_start(rec, scenario, sc, opt.trial, seed, placement);
 
   StepSchedule control(sc.timing.physics_hz, sc.timing.control_hz);
-  StepSchedule frames(sc.timing.physics_hz, sc.observer.rate_hz);
+  StepSchedule frames(sc.timing.physics_hz, sc.experiment.observer.rate_hz);
   cv::Mat frame;
   observer::Detections last;
   bool have_frame = false;
@@ -244,8 +244,8 @@ TrialOutput run_trial(const sim::Scenario& scenario, const TrialOptions& opt) {
       hash = mix_hash(hash, world.state_hash());
       if (media && opt.video) {
         if (!video)
-          video = std::make_unique<sim::render::VideoRecorder>(opt.media_stem + "_video.avi",
-                                                               sc.observer.rate_hz, frame.size());
+          video = std::make_unique<sim::render::VideoRecorder>(
+              opt.media_stem + "_video.avi", sc.experiment.observer.rate_hz, frame.size());
         video->write(opt.overlay ? observer::draw_overlay(frame, last) : frame);
       }
       if (timelapse && now + 1e-9 >= next_timelapse_s) {

@@ -5,14 +5,14 @@
 
 #include <string>
 
-#include "coop/sim/scenario.hpp"
+#include "coop/observer/config.hpp"
 
 namespace coop::observer {
 
 /// Missing keys keep ObserverConfig's defaults. Throws std::runtime_error naming the file and
 /// the key on a malformed value.
-sim::ObserverConfig load_observer_config(const std::string& path);
+ObserverConfig load_observer_config(const std::string& path);
 
-void save_observer_config(const sim::ObserverConfig& config, const std::string& path);
+void save_observer_config(const ObserverConfig& config, const std::string& path);
 
 }  // namespace coop::observer

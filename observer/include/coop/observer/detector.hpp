@@ -10,9 +10,9 @@
 
 #include <opencv2/core.hpp>
 
+#include "coop/observer/config.hpp"
 #include "coop/observer/marker_size.hpp"
 #include "coop/platform/types.hpp"
-#include "coop/sim/scenario.hpp"
 
 namespace coop::observer {
 
@@ -101,14 +101,14 @@ class MatFrameSource final : public FrameSource {
 class Detector {
  public:
   /// Throws std::invalid_argument if a threshold is outside OpenCV's HSV scale.
-  explicit Detector(sim::ObserverConfig config, DetectorOptions options = {});
+  explicit Detector(ObserverConfig config, DetectorOptions options = {});
 
   /// Detects in an 8-bit 3-channel BGR frame (throws std::invalid_argument otherwise).
   Detections detect(const cv::Mat& bgr, std::uint32_t seq = 0, double stamp_s = 0.0);
   /// The same detections from the pixels `source` makes (the same as from its whole frame).
   Detections detect(FrameSource& source, std::uint32_t seq = 0, double stamp_s = 0.0);
 
-  const sim::ObserverConfig& config() const { return config_; }
+  const ObserverConfig& config() const { return config_; }
 
   /// How large one marker looks across the image; an empty map (the default) never splits.
   void set_marker_sizes(MarkerSizeMap sizes) { sizes_ = std::move(sizes); }
@@ -129,7 +129,7 @@ class Detector {
   std::vector<Blob> merge(std::vector<Fragment> frags) const;
   void split_merged(FrameSource& source, std::vector<Blob>& red, bool& split);
 
-  sim::ObserverConfig config_;
+  ObserverConfig config_;
   DetectorOptions options_;
   std::vector<ClassGroup> groups_;  ///< class k lives in group k / 8, bit k % 8
   bool coarse_ = false;             ///< this frame was classified at half resolution
@@ -146,7 +146,7 @@ class Detector {
 std::array<Blob, 2> split_blob(const cv::Mat& mask, const Blob& blob, double expected_area_px2);
 
 /// Pixel mask of an HSV range (hue wraps around 0 when h_min > h_max): cv::inRange semantics.
-void hsv_mask(const cv::Mat& hsv, const sim::HsvRange& range, cv::Mat& mask, cv::Mat& scratch);
+void hsv_mask(const cv::Mat& hsv, const HsvRange& range, cv::Mat& mask, cv::Mat& scratch);
 
 /// Draws the detections on a copy of the frame: markers A/B, goal, robots, the goal–marker
 /// lines D1 and D2 and the text D1, D2, delta = |D1 - D2| in pixels.

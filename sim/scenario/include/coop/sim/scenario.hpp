@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "coop/behaviors/params.hpp"
+#include "coop/observer/config.hpp"
 #include "coop/platform/link_faults.hpp"
 #include "coop/platform/types.hpp"
 
@@ -98,7 +99,7 @@ struct GoalConfig {
   bool solid = true;  ///< a physical obstacle the box touches
 };
 
-/// The Khepera IV model (SPEC section 3); defaults are the robot's.
+/// The Khepera IV model (K-Team's user manual; docs/physics.md); defaults are the robot's.
 struct RobotModel {
   double body_radius_m = 0.0704;
   double body_height_m = 0.0577;
@@ -167,19 +168,10 @@ struct EyeCameraConfig {
   SensingMode mode = SensingMode::kPixels;
 };
 
-/// Hue–saturation–value thresholds on OpenCV's scale (H 0–180, S and V 0–255). A range whose
-/// h_min > h_max wraps around 0 (red).
-struct HsvRange {
-  int h_min = 0, h_max = 180, s_min = 0, s_max = 255, v_min = 0, v_max = 255;
-};
-
-struct ObserverConfig {
-  HsvRange red{170, 10, 120, 255, 70, 255};
-  HsvRange green{45, 85, 120, 255, 70, 255};
-  /// One colour range per robot id (top marker); empty = robots not tracked.
-  std::vector<std::pair<int, HsvRange>> robot_colours;
-  double min_blob_area_px = 30.0;
-  double rate_hz = 10.0;
+/// How a trial runs the Observer: the keys of the scenario's observer: section that are not the
+/// pipeline's thresholds (those are observer::ObserverConfig, Scenario::observer).
+struct ObserverRunConfig {
+  double rate_hz = 10.0;  ///< Observer frames per simulated second
   /// Use the UDP link instead of the in-process board (exercises the robots' network path).
   bool use_network = false;
   SensingMode mode = SensingMode::kPixels;
@@ -231,6 +223,7 @@ struct ExperimentConfig {
   StopCondition stop;
   Randomisation randomise;
   double metrics_sample_s = 1.0;  ///< sampling interval of the metrics' box path
+  ObserverRunConfig observer;     ///< YAML: observer.rate_hz, use_network, mode, projected_noise_px
 };
 
 struct TimingConfig {
@@ -248,7 +241,7 @@ struct Scenario {
   std::vector<RobotConfig> robots;
   OverheadCameraConfig overhead;
   EyeCameraConfig eye;
-  ObserverConfig observer;
+  coop::observer::ObserverConfig observer;  ///< the pipeline's thresholds (YAML: observer:)
   BehaviorParams behavior;
   ExperimentConfig experiment;
   TimingConfig timing;
