@@ -30,7 +30,8 @@ struct WheelUnits {
   int left = 0, right = 0;
 };
 
-/// SPEC §3: IR sensor i looks out at this angle, CCW from forward (0 back-left +135° … 7 back).
+/// K-Team's manual (docs/physics.md, "IR ring"): IR sensor i looks out at this angle, CCW from
+/// forward (0 back-left +135° … 7 back).
 inline double ir_sensor_angle_rad(int index) {
   static const double deg[IrReadings::kCount] = {135, 90, 45, 0, -45, -90, -135, 180};
   return deg[index] * 3.14159265358979323846 / 180.0;

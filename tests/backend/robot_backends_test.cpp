@@ -87,7 +87,8 @@ class KheperaHarness {
     return u;
   }
   double forward_m() { return 0.0; }
-  // kh4_proximity_ir's buffer order is K-Team's sensor order: index i = SPEC's sensor i.
+  // kh4_proximity_ir's buffer order is K-Team's sensor order: index i = sensor i of
+  // docs/physics.md.
   void put_obstacle_at(int index) {
     auto& ir = fake_khepera::script().ir;
     for (int i = 0; i < 12; ++i) {

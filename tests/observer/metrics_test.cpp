@@ -1,4 +1,5 @@
-// The SPEC §7 metrics against hand-worked cases, in pixels and in metres through one code path.
+// The thesis's metrics (docs/observer.md) against hand-worked cases, in pixels and in metres
+// through one code path.
 #include <gtest/gtest.h>
 
 #include <cmath>

@@ -1,4 +1,5 @@
-// Every shipped scenario file loads, and each experiment has the SPEC §6 setup.
+// Every shipped scenario file loads, and each experiment has the thesis's setup
+// (scenarios/README.md).
 #include <gtest/gtest.h>
 
 #include <algorithm>

@@ -15,7 +15,7 @@ struct TablePoint {
   double distance_m;
   double value;
 };
-// K-Team Khepera IV manual, white paper (SPEC section 3).
+// K-Team Khepera IV manual, white paper (docs/physics.md, "IR ring").
 const std::vector<TablePoint> kManual = {{0.020, 1004}, {0.030, 980}, {0.035, 890}, {0.040, 766},
                                          {0.045, 596},  {0.050, 493}, {0.060, 381}, {0.070, 321},
                                          {0.080, 257},  {0.100, 199}, {0.120, 164}, {0.150, 135},

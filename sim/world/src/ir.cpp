@@ -31,7 +31,7 @@ constexpr std::array<std::array<double, 2>, 14> kIrTable = {{{0.000, 1020},
 /// (10–20 cm), which the table approaches.
 constexpr double kIrBaseline = 83.0;
 
-/// Sensor directions, CCW from the robot's heading (SPEC section 3).
+/// Sensor directions, CCW from the robot's heading (K-Team's manual; docs/physics.md, "IR ring").
 constexpr std::array<double, IrReadings::kCount> kIrAngles_rad = {
     2.356194490192345,   1.5707963267948966,  0.7853981633974483, 0.0,
     -0.7853981633974483, -1.5707963267948966, -2.356194490192345, 3.141592653589793};

@@ -6,7 +6,7 @@
 
 namespace coop {
 
-/// Every tunable of the thesis's state machine (SPEC section 5). SI units; pixels where the
+/// Every tunable of the thesis's state machine (docs/behaviors.md). SI units; pixels where the
 /// quantity lives in the Observer's image; IR values on the sensor's 0–1023 scale.
 struct BehaviorParams {
   double d1d2_threshold_px = 30.0;  ///< Δτ: |D1 − D2| at or below which the box counts as aligned

@@ -1,6 +1,6 @@
-// The thesis's per-trial metrics (SPEC §7), from a trace of marker and goal positions. One code
-// path for every unit: feed it the Observer's pixels (as the thesis did), the same trace mapped
-// to floor metres, or the physics' ground truth in metres, and compare.
+// The thesis's per-trial metrics (docs/observer.md, "Metrics"), from a trace of marker and goal
+// positions. One code path for every unit: feed it the Observer's pixels (as the thesis did), the
+// same trace mapped to floor metres, or the physics' ground truth in metres, and compare.
 #pragma once
 
 #include <cstddef>

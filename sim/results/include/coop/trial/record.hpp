@@ -18,7 +18,7 @@ namespace coop::trial {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
-/// The thesis's five metrics (SPEC section 7). NaN = not available (e.g. markers never seen).
+/// The thesis's five metrics (docs/observer.md). NaN = not available (e.g. markers never seen).
 struct MetricSet {
   double completion_time_s = kNaN;
   double path_efficiency = kNaN;           ///< D_optimal / D_actual, 0–1

@@ -49,8 +49,8 @@ std::string format_fixed(double v, int decimals);
 /// failure of the method, so they count neither way). NaN when none did.
 double success_rate(const ScenarioSummary& summary);
 
-/// The thesis's published Table I (Experiment A) or Table II (Experiment B) (SPEC §8), for the
-/// scenarios labelled exp_a and exp_b; nullptr for every other scenario.
+/// The thesis's published Table I (Experiment A) or Table II (Experiment B) (docs/calibration.md),
+/// for the scenarios labelled exp_a and exp_b; nullptr for every other scenario.
 struct ThesisTable {
   const char* name;  ///< "Table I" / "Table II"
   MetricSet mean, sd;

@@ -1,4 +1,4 @@
-// The experiments' stop conditions (SPEC section 6), evaluated on ground truth and on the
+// The experiments' stop conditions (scenarios/README.md), evaluated on ground truth and on the
 // Observer's latest frame.
 #pragma once
 

@@ -36,7 +36,7 @@ struct CameraModel {
 /// camera_rotation as a cv::Matx33d).
 cv::Matx33d look_at_rotation(const Vec3& position, const Vec3& look_at);
 
-/// The Observer's webcam, with the scenario loader's intrinsics and pose (coop/scenario/
+/// The Observer's webcam, with the scenario loader's intrinsics and pose (coop/sim/
 /// camera_model.hpp), so the frames obey the same camera the loader checks.
 CameraModel overhead_camera_model(const OverheadCameraConfig& config);
 
