@@ -1,6 +1,7 @@
 # The narrow interfaces between behaviours and any robot (C++14, header-only), and the backends.
 add_library(coop_platform INTERFACE)
 add_library(coop::platform ALIAS coop_platform)
+coop_install(coop_platform)
 target_include_directories(coop_platform INTERFACE $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
 target_compile_features(coop_platform INTERFACE cxx_std_14)
 

@@ -5,6 +5,7 @@
 # calling without a simulated counterpart fails at link time.
 add_library(coop_khepera_sim_protocol INTERFACE)
 add_library(coop::khepera_sim_protocol ALIAS coop_khepera_sim_protocol)
+coop_install(coop_khepera_sim_protocol)
 target_include_directories(coop_khepera_sim_protocol INTERFACE $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
 
 add_library(coop_libkhepera_sim STATIC src/libkhepera_sim.cpp)

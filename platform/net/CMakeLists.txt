@@ -9,6 +9,7 @@ endif()
 
 add_library(coop_net STATIC src/datagram.cpp src/udp.cpp src/link.cpp)
 add_library(coop::net ALIAS coop_net)
+coop_install(coop_net)
 target_include_directories(coop_net PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
 target_include_directories(coop_net SYSTEM PRIVATE ${COOP_SODIUM_INCLUDE_DIR})
 target_link_libraries(coop_net PUBLIC coop::platform PRIVATE coop::options ${COOP_SODIUM_LIBRARY})

@@ -19,6 +19,8 @@ add_library(coop_render STATIC
   src/time_lapse.cpp
   src/video.cpp)
 add_library(coop::render ALIAS coop_render)
-target_include_directories(coop_render PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
+coop_install(coop_render)
+target_include_directories(coop_render PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+                                         PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(coop_render PUBLIC coop::world coop::scenario ${OpenCV_LIBS}
                                   PRIVATE PkgConfig::OSMESA coop::options)

@@ -3,6 +3,7 @@ find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs)
 find_package(yaml-cpp REQUIRED)
 add_library(coop_results STATIC src/record.cpp src/stats.cpp src/summary.cpp src/plots.cpp)
 add_library(coop::results ALIAS coop_results)
+coop_install(coop_results)
 target_include_directories(coop_results PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
 target_link_libraries(coop_results PUBLIC coop::scenario coop::behaviors ${OpenCV_LIBS}
                       PRIVATE coop::observer yaml-cpp coop::options)

@@ -12,5 +12,6 @@ add_library(coop_scenario STATIC
   src/camera_model.cpp
   src/loader.cpp)
 add_library(coop::scenario ALIAS coop_scenario)
+coop_install(coop_scenario)
 target_include_directories(coop_scenario PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
 target_link_libraries(coop_scenario PUBLIC coop::platform coop::behaviors coop::observer_config PRIVATE yaml-cpp coop::options)

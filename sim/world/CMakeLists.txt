@@ -8,5 +8,7 @@ add_library(coop_world STATIC
   src/ir.cpp
   src/geometry.cpp)
 add_library(coop::world ALIAS coop_world)
-target_include_directories(coop_world PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
+coop_install(coop_world)
+target_include_directories(coop_world PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+                                      PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(coop_world PUBLIC coop::scenario box2d::box2d PRIVATE coop::options)

@@ -40,6 +40,7 @@ endfunction()
 
 coop_sources_of(coop_platform_khepera kh_src)
 add_library(coop_platform_khepera_on_sim STATIC ${kh_src})
+add_library(coop::platform_khepera_on_sim ALIAS coop_platform_khepera_on_sim)
 coop_copy_on_sim(coop_platform_khepera_on_sim coop_platform_khepera)
 get_target_property(kh_pub coop_platform_khepera INTERFACE_INCLUDE_DIRECTORIES)
 target_include_directories(coop_platform_khepera_on_sim PUBLIC ${kh_pub})

@@ -1,0 +1,28 @@
+#!/usr/bin/env bash
+# CI: the installed package works from outside the source tree. Installs an existing build into
+# a temporary prefix (`cmake --install`, nothing rebuilt), then configures and builds
+# tests/install/consumer/ against it with find_package(coop) only, and runs its two programs:
+# a Controller on the mock backend, and one 2-second trial of the installed Experiment A file.
+#
+#   tools/install-test.sh [BUILD_DIR]     (default build; built by tools/test.sh)
+set -euo pipefail
+cd "$(dirname "$0")/.."
+build=${1:-build}
+[ -f "$build/CMakeCache.txt" ] || { echo "install-test: $build is not a build folder" >&2; exit 2; }
+
+tmp=$(mktemp -d)
+trap 'rm -rf "$tmp"' EXIT
+prefix=$tmp/prefix
+cmake --install "$build" --prefix "$prefix" >"$tmp/install.log" ||
+  { cat "$tmp/install.log" >&2; echo "install-test: FAIL: cmake --install" >&2; exit 1; }
+
+# The consumer sees only the prefix (and the system), not this tree or its build.
+cmake -S tests/install/consumer -B "$tmp/consumer" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+      -DCMAKE_PREFIX_PATH="$prefix" -DCMAKE_FIND_USE_PACKAGE_REGISTRY=OFF >"$tmp/configure.log" ||
+  { cat "$tmp/configure.log" >&2; echo "install-test: FAIL: configure" >&2; exit 1; }
+cmake --build "$tmp/consumer" -j "$(nproc)"
+
+"$tmp/consumer/mock_controller"
+# Run away from the source tree: the scenario and what it extends come from the prefix.
+(cd "$tmp" && "$tmp/consumer/one_trial" "$prefix/share/coop/scenarios/exp_a.yaml")
+echo "install-test: OK"
