@@ -8,7 +8,7 @@
 
 #include "backend_suite.hpp"
 #include "coop/khepera/khepera_robot.hpp"
-#include "coop/platform/mock_robot.hpp"
+#include "coop/mock/mock_robot.hpp"
 #include "fake_control.hpp"
 #include "fake_faults.hpp"
 
@@ -87,7 +87,8 @@ class KheperaHarness {
     return u;
   }
   double forward_m() { return 0.0; }
-  // kh4_proximity_ir's buffer order is K-Team's sensor order: index i = SPEC's sensor i.
+  // kh4_proximity_ir's buffer order is K-Team's sensor order: index i = sensor i of
+  // docs/physics.md.
   void put_obstacle_at(int index) {
     auto& ir = fake_khepera::script().ir;
     for (int i = 0; i < 12; ++i) {

@@ -1,4 +1,5 @@
-// Every shipped scenario file loads, and each experiment has the SPEC §6 setup.
+// Every shipped scenario file loads, and each experiment has the thesis's setup
+// (scenarios/README.md).
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -6,7 +7,7 @@
 #include <filesystem>
 #include <iostream>
 
-#include "coop/scenario/camera_model.hpp"
+#include "coop/sim/camera_model.hpp"
 #include "coop/sim/scenario_loader.hpp"
 
 namespace coop::sim {
