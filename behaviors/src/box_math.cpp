@@ -6,8 +6,6 @@
 namespace coop {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
-
 // z of (b − a) × (p − a).
 double cross_px2(const PixelPoint& a, const PixelPoint& b, const PixelPoint& p) {
   return (b.x_px - a.x_px) * (p.y_px - a.y_px) - (b.y_px - a.y_px) * (p.x_px - a.x_px);
@@ -118,17 +116,6 @@ double ir_value_at_distance(double distance_m) {
     }
   }
   return kValue[n - 1];
-}
-
-std::uint64_t SplitMix64::next() {
-  std::uint64_t z = (state_ += 0x9E3779B97F4A7C15ULL);
-  z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ULL;
-  z = (z ^ (z >> 27)) * 0x94D049BB133111EBULL;
-  return z ^ (z >> 31);
-}
-
-double SplitMix64::uniform() {
-  return static_cast<double>(next() >> 11) * (1.0 / 9007199254740992.0);
 }
 
 }  // namespace coop

@@ -8,8 +8,6 @@
 namespace coop {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
-
 double clamp(double x, double lo, double hi) {
   return std::min(std::max(x, lo), hi);
 }

@@ -3,6 +3,8 @@
 #include <cmath>
 #include <sstream>
 
+#include "coop/platform/units.hpp"
+
 namespace coop {
 namespace {
 
@@ -25,10 +27,10 @@ const BehaviorParamInfo kTable[] = {
     COOP_REAL(reposition_timeout_s, 0.0, 600.0, "reposition timeout, s"),
     COOP_REAL(approach_timeout_s, 0.0, 600.0, "approach timeout, s"),
     COOP_REAL(backoff_distance_m, 0.0, 1.0, "backoff distance, m"),
-    COOP_REAL(cruise_speed_mps, 0.0, 0.81, "cruise speed, m/s"),
-    COOP_REAL(push_speed_mps, 0.0, 0.81, "push speed, m/s"),
-    COOP_REAL(creep_speed_mps, 0.0, 0.81, "creep speed, m/s"),
-    COOP_REAL(turn_speed_mps, 0.0, 0.81, "turn wheel speed, m/s"),
+    COOP_REAL(cruise_speed_mps, 0.0, kKh4MaxSpeedMps, "cruise speed, m/s"),
+    COOP_REAL(push_speed_mps, 0.0, kKh4MaxSpeedMps, "push speed, m/s"),
+    COOP_REAL(creep_speed_mps, 0.0, kKh4MaxSpeedMps, "creep speed, m/s"),
+    COOP_REAL(turn_speed_mps, 0.0, kKh4MaxSpeedMps, "turn wheel speed, m/s"),
     COOP_REAL(steer_gain, 0.0, 2.0, "approach steering bias, fraction of cruise"),
     COOP_REAL(jerk_pulse_s, 0.01, 10.0, "jerk pulse, s"),
     COOP_INT(jerk_pulses, 1, 100, "pulses per jerk"),

@@ -5,6 +5,8 @@
 #include <cstdint>
 #include <vector>
 
+#include "coop/platform/math.hpp"
+
 namespace coop {
 
 const char* to_string(BlobSide side) {
@@ -33,15 +35,15 @@ RedBlobConfig RedBlobConfig::from_params(const BehaviorParams& params) {
 }
 
 bool is_red(std::uint8_t r, std::uint8_t g, std::uint8_t b, const RedBlobConfig& config) {
-  // Red must be the largest channel; then hue = 60°·(g − b)/(max − min) around 0.
+  // Red must be the largest channel; then hue = 60°·(g − b)/(max − min) around 0. The 60° is
+  // HSV's definition, not a tunable: red_hue_tolerance_rad sets how far from red counts.
   if (r <= g || r <= b) return false;
   const int min_c = g < b ? g : b;
   const double chroma = static_cast<double>(r - min_c);
   const double value = r / 255.0;
   const double saturation = chroma / r;
   if (value < config.min_value || saturation < config.min_saturation) return false;
-  const double hue_rad =
-      (1.0471975511965976 * (static_cast<int>(g) - static_cast<int>(b))) / chroma;
+  const double hue_rad = (kPi / 3.0 * (static_cast<int>(g) - static_cast<int>(b))) / chroma;
   return std::fabs(hue_rad) <= config.hue_tolerance_rad;
 }
 

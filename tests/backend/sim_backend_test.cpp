@@ -2,14 +2,13 @@
 #include <memory>
 
 #include "backend_suite.hpp"
+#include "coop/platform/math.hpp"
 #include "coop/platform/sim/backend.hpp"
 #include "coop/sim/scenario_loader.hpp"
 
 namespace coop {
 namespace backend_suite {
 namespace {
-
-constexpr double kPi = 3.14159265358979323846;
 
 class SimHarness : public NoStop {
  public:

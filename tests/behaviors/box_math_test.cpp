@@ -4,12 +4,11 @@
 #include <cmath>
 
 #include "coop/behaviors/box_math.hpp"
+#include "coop/platform/math.hpp"
 #include "coop/platform/mock_robot.hpp"
 
 namespace coop {
 namespace {
-
-constexpr double kPi = 3.14159265358979323846;
 
 TEST(BoxMath, MeasureBox) {
   const ObserverPoints p = mock::make_points(0, 0, 30, 40, 0, 40, 1, 0.0);

@@ -1,6 +1,7 @@
 // Loading: defaults, units, extends merging, overrides.
 #include <gtest/gtest.h>
 
+#include "coop/platform/math.hpp"
 #include "coop/scenario/camera_model.hpp"
 #include "coop/sim/scenario_loader.hpp"
 #include "temp_files.hpp"
@@ -8,7 +9,6 @@
 namespace coop::sim {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
 using testing::TempFiles;
 
 TEST(Loader, EmptyGroupGivesTheStructDefaults) {

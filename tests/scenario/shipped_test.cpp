@@ -6,13 +6,12 @@
 #include <filesystem>
 #include <iostream>
 
+#include "coop/platform/math.hpp"
 #include "coop/scenario/camera_model.hpp"
 #include "coop/sim/scenario_loader.hpp"
 
 namespace coop::sim {
 namespace {
-
-constexpr double kPi = 3.14159265358979323846;
 
 double distance(const Pose2& a, const Pose2& b) {
   return std::hypot(a.x - b.x, a.y - b.y);

@@ -159,7 +159,8 @@ TEST(Drive, CommandsAreClampedToTheKheperaMaximum) {
   World w = lone_robot_world();
   w.set_wheel_speeds(0, 5.0, 5.0);
   run(w, 6.0);
-  EXPECT_NEAR(w.snapshot().robots[0].left_mps, 0.8138, 1e-9);
+  // The Khepera IV closed-loop limit: 1200 libkhepera units of 0.678181 mm/s (docs/khepera4.md).
+  EXPECT_NEAR(w.snapshot().robots[0].left_mps, 1200 * 0.678181e-3, 1e-9);
   EXPECT_THROW(w.set_wheel_speeds(1, 0.0, 0.0), std::out_of_range);
 }
 

@@ -3,12 +3,11 @@
 
 #include <cmath>
 
+#include "coop/platform/math.hpp"
 #include "coop/sim/scenario.hpp"
 #include "coop/sim/world.hpp"
 
 namespace coop::sim::testing {
-
-constexpr double kPi = 3.141592653589793;
 
 /// A 3 × 3 m walled arena, noise off, the box and goal parked in far corners out of the way.
 inline Scenario quiet_arena() {

@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "coop/platform/math.hpp"
 #include "coop/sim/scenario_loader.hpp"
 #include "coop/sim/world.hpp"
 #include "coop_tool.hpp"
@@ -15,8 +16,8 @@
 namespace {
 
 using namespace coop::sim;
+using coop::kPi;
 
-constexpr double kPi = 3.141592653589793;
 constexpr double kDockGap_m = 0.003;
 
 struct Options {

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "coop/platform/math.hpp"
+
 namespace coop::sim::projected {
 namespace {
 
@@ -100,7 +102,7 @@ std::vector<Solid> scene_solids(const Scenario& sc, const WorldSnapshot& snap, i
 
   const double r = sc.robot_model.body_radius_m, rh = sc.robot_model.body_height_m;
   // The prism circumscribes the renderer's 32-gon, the LED disc is its 0.3 r centre disc.
-  const double rc = r / std::cos(M_PI / sides), led = 0.3 * r;
+  const double rc = r / std::cos(kPi / sides), led = 0.3 * r;
   for (std::size_t i = 0; i < snap.robots.size(); ++i) {
     const Placer rp{snap.robots[i].pose};
     Solid s;
@@ -110,7 +112,7 @@ std::vector<Solid> scene_solids(const Scenario& sc, const WorldSnapshot& snap, i
     disc.cls = FaceClass::kLed;
     disc.robot = static_cast<int>(i);
     for (int k = 0; k < sides; ++k) {
-      const double a = 2 * M_PI * k / sides;
+      const double a = 2 * kPi * k / sides;
       s.corners.push_back(rp.at(rc * std::cos(a), rc * std::sin(a), 0));
       s.corners.push_back(rp.at(rc * std::cos(a), rc * std::sin(a), rh));
       disc.vertices.push_back(rp.at(led * std::cos(a), led * std::sin(a), rh));

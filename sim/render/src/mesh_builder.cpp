@@ -2,6 +2,8 @@
 
 #include <cmath>
 
+#include "coop/platform/math.hpp"
+
 namespace coop::sim::render {
 
 void MeshBuilder::vertex(P3 p, P3 n, Rgb8 c) {
@@ -55,7 +57,7 @@ void MeshBuilder::flat_rect(double cx, double cy, double z, double size_x, doubl
 
 void MeshBuilder::disc(double cx, double cy, double z, double radius, int segments, Rgb8 colour) {
   for (int i = 0; i < segments; ++i) {
-    const double a0 = 2.0 * M_PI * i / segments, a1 = 2.0 * M_PI * (i + 1) / segments;
+    const double a0 = 2.0 * kPi * i / segments, a1 = 2.0 * kPi * (i + 1) / segments;
     vertex({cx, cy, z}, {0, 0, 1}, colour);
     vertex({cx + radius * std::cos(a0), cy + radius * std::sin(a0), z}, {0, 0, 1}, colour);
     vertex({cx + radius * std::cos(a1), cy + radius * std::sin(a1), z}, {0, 0, 1}, colour);
@@ -65,7 +67,7 @@ void MeshBuilder::disc(double cx, double cy, double z, double radius, int segmen
 void MeshBuilder::cylinder(double radius, double height, int segments, Rgb8 side, Rgb8 top,
                            double centre_radius, Rgb8 centre) {
   for (int i = 0; i < segments; ++i) {
-    const double a0 = 2.0 * M_PI * i / segments, a1 = 2.0 * M_PI * (i + 1) / segments;
+    const double a0 = 2.0 * kPi * i / segments, a1 = 2.0 * kPi * (i + 1) / segments;
     const P3 n0{std::cos(a0), std::sin(a0), 0}, n1{std::cos(a1), std::sin(a1), 0};
     const P3 b0{radius * n0.x, radius * n0.y, 0}, b1{radius * n1.x, radius * n1.y, 0};
     const P3 t0{b0.x, b0.y, height}, t1{b1.x, b1.y, height};

@@ -3,6 +3,7 @@
 #include <sstream>
 #include <string>
 
+#include "coop/platform/math.hpp"
 #include "coop/scenario/camera_model.hpp"
 #include "coop/scenario/clearance.hpp"
 #include "coop/scenario/key_ranges.hpp"
@@ -11,8 +12,6 @@
 
 namespace coop::sim::detail {
 namespace {
-
-constexpr double kPi = 3.14159265358979323846;
 
 std::string fmt(double v) {
   std::ostringstream out;

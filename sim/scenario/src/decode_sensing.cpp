@@ -10,11 +10,10 @@
 #include "coop/scenario/camera_model.hpp"
 
 #include "coop/behaviors/params.hpp"
+#include "coop/platform/math.hpp"
 
 namespace coop::sim::detail {
 namespace {
-
-constexpr double kPi = 3.14159265358979323846;
 
 const Node& or_empty(const Node* node) {
   static const Node empty;

@@ -7,13 +7,12 @@
 
 #include <stdexcept>
 
+#include "coop/platform/math.hpp"
 #include "coop/scenario/key_ranges.hpp"
 #include "coop/sim/scenario_loader.hpp"
 
 namespace coop::sim::detail {
 namespace {
-
-constexpr double kPi = 3.14159265358979323846;
 
 std::string format_number(double v) {
   std::ostringstream out;

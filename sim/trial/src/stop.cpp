@@ -2,6 +2,7 @@
 
 #include <cmath>
 
+#include "coop/platform/math.hpp"
 #include "coop/trial/placement.hpp"
 #include "coop/trial/trial.hpp"
 
@@ -28,7 +29,7 @@ bool robot_docked_correct_side(const sim::Scenario& sc, const sim::WorldSnapshot
   if (!r.touching_box && gap > kDockedGapM) return false;
   // Facing the box: heading against the inward normal −n.
   const double want = std::atan2(-n.y, -n.x);
-  const double err = std::remainder(r.pose.theta - want, 2 * M_PI);
+  const double err = std::remainder(r.pose.theta - want, kTwoPi);
   return std::abs(err) <= kDockedFacingToleranceRad;
 }
 

@@ -6,22 +6,16 @@
 #include <cmath>
 #include <cstdint>
 
-namespace coop::sim::detail {
+#include "coop/platform/math.hpp"
 
-/// splitmix64: expands one 64-bit seed into well-mixed words.
-inline std::uint64_t splitmix64(std::uint64_t& state) {
-  std::uint64_t z = (state += 0x9E3779B97F4A7C15ull);
-  z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
-  z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
-  return z ^ (z >> 31);
-}
+namespace coop::sim::detail {
 
 /// xoshiro256** with Box–Muller normals.
 class Rng {
  public:
   explicit Rng(std::uint64_t seed = 1) {
-    std::uint64_t sm = seed;
-    for (auto& w : s_) w = splitmix64(sm);
+    SplitMix64 sm(seed);  // expands one 64-bit seed into well-mixed words
+    for (auto& w : s_) w = sm.next();
   }
 
   std::uint64_t next() {
@@ -47,7 +41,7 @@ class Rng {
     }
     const double u1 = uniform01(), u2 = uniform01();
     const double r = std::sqrt(-2.0 * std::log(u1));
-    const double a = 6.283185307179586 * u2;
+    const double a = kTwoPi * u2;
     spare_ = r * std::sin(a);
     has_spare_ = true;
     return r * std::cos(a);

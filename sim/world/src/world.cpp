@@ -50,15 +50,14 @@ class Hasher {
   std::uint64_t h_ = 0xCBF29CE484222325ull;
 };
 
-std::uint64_t stream_seed(std::uint64_t seed, std::uint64_t stream) {
-  std::uint64_t s = seed ^ (stream * 0xD1B54A32D192ED03ull);
-  return splitmix64(s);
-}
+// Streams of the world's seed (coop::stream_seed): wheel noise, IR noise.
+constexpr std::uint64_t kDriveStream = 1;
+constexpr std::uint64_t kIrStream = 2;
 
 }  // namespace
 
 World::Impl::Impl(const Scenario& s, std::uint64_t seed)
-    : sc(s), drive_rng(stream_seed(seed, 1)), ir_rng(stream_seed(seed, 2)) {
+    : sc(s), drive_rng(stream_seed(seed, kDriveStream)), ir_rng(stream_seed(seed, kIrStream)) {
   // The loader validates ranges; a scenario built in code gets the same guard here.
   auto require_positive = [](double v, const char* key) {
     if (!(v > 0.0) || !std::isfinite(v)) {
@@ -141,11 +140,9 @@ RobotState& robot_at(std::vector<RobotState>& robots, int i) {
 void World::set_wheel_speeds(int robot, double left_mps, double right_mps) {
   RobotState& r = robot_at(impl_->robots, robot);
   // NaN commands stop the robot rather than poisoning the solver.
-  r.cmd_l =
-      std::isfinite(left_mps) ? std::clamp(left_mps, -kMaxWheelSpeed_mps, kMaxWheelSpeed_mps) : 0.0;
-  r.cmd_r = std::isfinite(right_mps)
-                ? std::clamp(right_mps, -kMaxWheelSpeed_mps, kMaxWheelSpeed_mps)
-                : 0.0;
+  r.cmd_l = std::isfinite(left_mps) ? std::clamp(left_mps, -kKh4MaxSpeedMps, kKh4MaxSpeedMps) : 0.0;
+  r.cmd_r =
+      std::isfinite(right_mps) ? std::clamp(right_mps, -kKh4MaxSpeedMps, kKh4MaxSpeedMps) : 0.0;
 }
 
 void World::set_top_led(int robot, Rgb8 colour) {

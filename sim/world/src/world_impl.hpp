@@ -7,6 +7,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "coop/platform/units.hpp"  // kKh4MaxSpeedMps, the command clamp
 #include "coop/sim/world.hpp"
 #include "rng.hpp"
 
@@ -18,8 +19,6 @@ constexpr double kGravity_mps2 = 9.81;
 /// Box2D rounds every polygon by this skin; shapes are built smaller by it so that their
 /// collision surfaces sit where the scenario says (ray casts see the outlines instead).
 constexpr double kSkin_m = b2_polygonRadius;
-/// Khepera IV closed-loop speed limit: ±1200 libkhepera units ≈ 0.814 m/s.
-constexpr double kMaxWheelSpeed_mps = 0.8138;
 /// Per step, the share of the proportional wheel force added to the integral (load take-up in
 /// about 1 / gain steps).
 constexpr double kDriveIntegralGain = 0.2;

@@ -4,6 +4,7 @@
 #include <cstdint>
 
 #include "coop/behaviors/params.hpp"
+#include "coop/platform/math.hpp"  // SplitMix64, the controller's generator
 #include "coop/platform/types.hpp"
 
 namespace coop {
@@ -58,18 +59,5 @@ double wrap_angle_rad(double angle_rad);
 /// Front IR value (0–1023) the Khepera IV reads at `distance_m` from white paper: the user
 /// manual's response curve, linearly interpolated, floor reflection beyond 20 cm.
 double ir_value_at_distance(double distance_m);
-
-/// The behaviours' own deterministic generator (splitmix64): same seed, same sequence, on
-/// every compiler and standard library.
-class SplitMix64 {
- public:
-  explicit SplitMix64(std::uint64_t seed) : state_(seed) {}
-  std::uint64_t next();
-  /// Uniform in [0, 1).
-  double uniform();
-
- private:
-  std::uint64_t state_;
-};
 
 }  // namespace coop

@@ -8,6 +8,8 @@
 #include <utility>
 #include <vector>
 
+#include "coop/platform/math.hpp"
+
 namespace coop {
 
 /// What a faulty link does to each datagram. All zero (the default): a perfect link.
@@ -37,22 +39,8 @@ struct LinkCounts {
   }
 };
 
-/// SplitMix64: the same numbers on every platform (std distributions are not).
-class FaultRng {
- public:
-  explicit FaultRng(std::uint64_t seed) : state_(seed) {}
-  std::uint64_t next() {
-    std::uint64_t z = (state_ += 0x9E3779B97F4A7C15ull);
-    z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
-    z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
-    return z ^ (z >> 31);
-  }
-  /// Uniform in [0, 1).
-  double uniform() { return static_cast<double>(next() >> 11) * (1.0 / 9007199254740992.0); }
-
- private:
-  std::uint64_t state_;
-};
+/// The faults' generator: the same numbers on every platform (std distributions are not).
+using FaultRng = SplitMix64;
 
 /// A link with faults: push() what arrived, release() what is due, in order of due time (ties
 /// in arrival order). Loss, duplication, reordering and delay are drawn per datagram from the
