@@ -1,331 +1,411 @@
 // The docking and pushing states: APPROACH, REPOSITION, READY TO PUSH, ALIGN BOX,
-// COOPERATIVE PUSH, BACKOFF, JERK.
+// COOPERATIVE PUSH, BACKOFF, JERK, STOPPED, and the steps they share.
 #include <algorithm>
 #include <cmath>
 #include <cstdlib>
 
-#include "coop/behaviors/controller.hpp"
+#include "states.hpp"
 
 namespace coop {
+namespace states {
 
-void Controller::tick_approach(double now_s) {
-  if (ir_front_max() >= params_.min_ir_threshold) {
-    enter(BehaviorState::kReposition, "IR front >= I_min", now_s);
-    return;
-  }
-  if (now_s >= state_deadline_s_) {
-    enter(BehaviorState::kBackoff, "approach timeout", now_s);
-    return;
-  }
-  if (blob_.seen) {
-    last_red_s_ = now_s;
-    // Braitenberg: red on the left (column < 0) speeds the right wheel up, and vice versa.
-    const double v = params_.cruise_speed_mps;
-    const double bias = params_.steer_gain * v * blob_.column;
-    drive(v + bias, v - bias);
-  } else if (now_s - last_red_s_ >= params_.red_lost_s) {
-    enter(BehaviorState::kSearch, "red lost", now_s);
-  }
-  // Red missing for less than red_lost_s: keep the last command (one bad frame is not a loss).
+void IrBaseline::save(const IrReadings& ir) {
+  value_ = {{ir.value[IrReadings::kFrontLeft], ir.value[IrReadings::kFront],
+             ir.value[IrReadings::kFrontRight]}};
 }
 
-void Controller::tick_reposition(double now_s) {
-  if (now_s >= state_deadline_s_) {
-    enter(BehaviorState::kBackoff, "reposition timeout", now_s);
-    return;
+bool IrBaseline::moved(const IrReadings& ir, double threshold) const {
+  const int now[3] = {ir.value[IrReadings::kFrontLeft], ir.value[IrReadings::kFront],
+                      ir.value[IrReadings::kFrontRight]};
+  for (int i = 0; i < 3; ++i) {
+    if (std::abs(now[i] - value_[i]) > threshold) return true;
   }
-  switch (square_up(now_s)) {
-    case Squaring::kDocked:
-      enter(BehaviorState::kReadyToPush, "IR front > max, FL ~ FR", now_s);
-      return;
-    case Squaring::kNotAFace:
-      enter(BehaviorState::kBackoff, "narrow obstacle, not the box", now_s);
-      return;
-    case Squaring::kMoving:
-      return;
-  }
+  return false;
 }
 
-Controller::Squaring Controller::square_up(double now_s) {
-  if (square_phase_ == Phase::kPulse) {
-    if (now_s < square_deadline_s_) return Squaring::kMoving;
+void PushSettle::start(const StateContext& c, double now_s) {
+  end_s_ = now_s;
+  end_seq_ = c.senses().points.seq;
+}
+
+bool PushSettle::settled(const StateContext& c, double now_s) const {
+  const Senses& s = c.senses();
+  const double settle_s = c.params().settle_s;
+  return now_s >= end_s_ + settle_s && s.points.seq != end_seq_ &&
+         s.points.stamp_s >= end_s_ + settle_s && s.box.valid;
+}
+
+bool PushSettle::gave_up(const StateContext& c, double now_s) const {
+  return now_s >= end_s_ + c.params().settle_s + c.params().observer_wait_s;
+}
+
+SquareUp::Result SquareUp::step(StateContext& c, double now_s) {
+  const BehaviorParams& p = c.params();
+  if (step_ == Step::kPulse) {
+    if (now_s < deadline_s_) return Result::kMoving;
     // Pause as long as the pulse lasted, so the next decision reads the IR at rest.
-    drive(0.0, 0.0);
-    square_phase_ = Phase::kWait;
-    square_deadline_s_ = now_s + params_.reposition_pulse_s;
-    return Squaring::kMoving;
+    c.drive(0.0, 0.0);
+    step_ = Step::kPause;
+    deadline_s_ = now_s + p.reposition_pulse_s;
+    return Result::kMoving;
   }
-  if (square_phase_ == Phase::kWait && now_s < square_deadline_s_) return Squaring::kMoving;
-  square_phase_ = Phase::kMain;
-  const int diff = ir_diff();
-  if (ir_front() <= params_.max_ir_threshold) {
+  if (step_ == Step::kPause && now_s < deadline_s_) return Result::kMoving;
+  step_ = Step::kDecide;
+  const int diff = c.ir_diff();
+  if (c.ir_front() <= p.max_ir_threshold) {
     // Not yet close: creep on, steering gently toward the nearer (higher) diagonal.
-    const double u = std::min(0.5, std::max(-0.5, diff / 1000.0));
-    drive(params_.creep_speed_mps * (1.0 - u), params_.creep_speed_mps * (1.0 + u));
-    return Squaring::kMoving;
+    const double u =
+        std::min(p.creep_steer_max, std::max(-p.creep_steer_max, diff / p.creep_steer_ir_span));
+    c.drive(p.creep_speed_mps * (1.0 - u), p.creep_speed_mps * (1.0 + u));
+    return Result::kMoving;
   }
-  const bool slanted_at_end = !facing_flat_face();
-  if (slanted_at_end && !grazing_box_end()) return Squaring::kNotAFace;
-  if (docked()) return Squaring::kDocked;  // never at a slant: no diagonal on a face
+  const bool slanted_at_end = !c.facing_flat_face();
+  if (slanted_at_end && !c.grazing_box_end()) return Result::kNotAFace;
+  if (c.docked()) return Result::kDocked;  // never at a slant: no diagonal on a face
   // Close: square up with turn pulses toward the higher diagonal. Near square the readings
   // differ less: shorter pulses, so the robot does not swing past the band. At the box's end
   // met at a slant the outer diagonal looks past the end and the inner one along the face:
   // turning toward the outer (lower) one squares the robot, with whole pulses.
   const bool turn_left = (diff > 0) != slanted_at_end;
-  const double v = turn_left ? params_.turn_speed_mps : -params_.turn_speed_mps;
-  const double scale = slanted_at_end ? 1.0 : std::min(1.0, std::max(0.3, std::abs(diff) / 500.0));
-  drive(-v, v);
-  square_phase_ = Phase::kPulse;
-  square_deadline_s_ = now_s + scale * params_.reposition_pulse_s;
-  return Squaring::kMoving;
+  const double v = turn_left ? p.turn_speed_mps : -p.turn_speed_mps;
+  const double scale = slanted_at_end
+                           ? 1.0
+                           : std::min(1.0, std::max(p.square_pulse_min_fraction,
+                                                    std::abs(diff) / p.square_pulse_ir_span));
+  c.drive(-v, v);
+  step_ = Step::kPulse;
+  deadline_s_ = now_s + scale * p.reposition_pulse_s;
+  return Result::kMoving;
 }
 
-void Controller::tick_ready(double now_s) {
-  drive(0.0, 0.0);
-  if (!docked(params_.ir_hysteresis)) {
-    enter(BehaviorState::kReposition, "not docked", now_s);
-    return;
+void Approach::enter(StateContext& c, double now_s, bool /*resuming*/) {
+  deadline_s_ = now_s + c.params().approach_timeout_s;
+  last_red_s_ = now_s;
+}
+
+Next Approach::tick(StateContext& c, double now_s) {
+  const BehaviorParams& p = c.params();
+  const RedBlob& blob = c.senses().blob;
+  if (c.ir_front_max() >= p.min_ir_threshold) {
+    return go_to(BehaviorState::kReposition, "IR front >= I_min");
   }
-  if (!box_.valid) {
+  if (now_s >= deadline_s_) return go_to(BehaviorState::kBackoff, "approach timeout");
+  if (blob.seen) {
+    last_red_s_ = now_s;
+    // Braitenberg: red on the left (column < 0) speeds the right wheel up, and vice versa.
+    const double v = p.cruise_speed_mps;
+    const double bias = p.steer_gain * v * blob.column;
+    c.drive(v + bias, v - bias);
+  } else if (now_s - last_red_s_ >= p.red_lost_s) {
+    return go_to(BehaviorState::kSearch, "red lost");
+  }
+  // Red missing for less than red_lost_s: keep the last command (one bad frame is not a loss).
+  return stay();
+}
+
+void Reposition::enter(StateContext& c, double now_s, bool /*resuming*/) {
+  deadline_s_ = now_s + c.params().reposition_timeout_s;
+  square_.reset();
+}
+
+Next Reposition::tick(StateContext& c, double now_s) {
+  if (now_s >= deadline_s_) return go_to(BehaviorState::kBackoff, "reposition timeout");
+  switch (square_.step(c, now_s)) {
+    case SquareUp::Result::kDocked:
+      return go_to(BehaviorState::kReadyToPush, "IR front > max, FL ~ FR");
+    case SquareUp::Result::kNotAFace:
+      return go_to(BehaviorState::kBackoff, "narrow obstacle, not the box");
+    case SquareUp::Result::kMoving:
+      break;
+  }
+  return stay();
+}
+
+void ReadyToPush::enter(StateContext& c, double now_s, bool /*resuming*/) {
+  c.backoff_streak = 0;  // docked: the robot is not stuck
+  deadline_s_ = now_s + c.params().observer_wait_s;
+}
+
+Next ReadyToPush::tick(StateContext& c, double now_s) {
+  const BehaviorParams& p = c.params();
+  const Senses& s = c.senses();
+  c.drive(0.0, 0.0);
+  if (!c.docked(p.ir_hysteresis)) return go_to(BehaviorState::kReposition, "not docked");
+  if (!s.box.valid) {
     // Never decide on garbage: wait for a frame with both markers and the goal.
-    if (now_s >= state_deadline_s_) enter(BehaviorState::kBackoff, "no Observer points", now_s);
-    return;
+    if (now_s >= deadline_s_) return go_to(BehaviorState::kBackoff, "no Observer points");
+    return stay();
   }
   // The thesis's wrong-side rule, once more now that the robot touches a face: one that slid
   // round the box's end onto the goal side would push the box away from the goal.
-  if (self_.valid && docked_on_goal_side(points_, self_, params_.wrong_side_margin_px)) {
-    enter(BehaviorState::kGoAround, "docked on the goal side", now_s);
-    return;
+  if (s.self.valid && docked_on_goal_side(s.points, s.self, p.wrong_side_margin_px)) {
+    return go_to(BehaviorState::kGoAround, "docked on the goal side");
   }
-  if (box_.delta_px <= params_.d1d2_threshold_px) {
-    enter(BehaviorState::kCooperativePush, "delta <= threshold", now_s);
-  } else {
-    enter(BehaviorState::kAlignBox, "delta > threshold", now_s);
+  if (s.box.delta_px <= p.d1d2_threshold_px) {
+    return go_to(BehaviorState::kCooperativePush, "delta <= threshold");
   }
+  return go_to(BehaviorState::kAlignBox, "delta > threshold");
 }
 
-void Controller::tick_align(double now_s) {
-  switch (phase_) {
-    case Phase::kMain: {  // decide whose turn it is
-      const bool held = any_peer(Status::kActive) || now_s < yield_until_s_;
-      if (!held && box_.valid && memory_says_wrong_end())
-        yield_until_s_ = now_s + params_.align_yield_s;
-      if (held || now_s < yield_until_s_) {
-        status_ = Status::kInactive;
-        save_ir_baseline();
-        phase_ = Phase::kWait;
-        return;
-      }
-      if (!box_.valid) {
-        if (now_s >= entered_s_ + params_.observer_wait_s) {
-          enter(BehaviorState::kBackoff, "no Observer points", now_s);
-        }
-        return;
-      }
-      status_ = Status::kActive;
-      saved_ = box_;
-      start_align_push(now_s);
-      return;
-    }
-    case Phase::kPush:
-      if (lower_id_peer_active()) {
+void AlignBox::enter(StateContext& /*c*/, double now_s, bool /*resuming*/) {
+  step_ = Step::kDecide;
+  entered_s_ = now_s;
+}
+
+Next AlignBox::tick(StateContext& c, double now_s) {
+  switch (step_) {
+    case Step::kDecide:
+      return decide(c, now_s);
+    case Step::kPush:
+      if (c.lower_id_peer_active()) {
         // Both went ACTIVE in the same instant: the lower robot id keeps the turn.
-        drive(0.0, 0.0);
-        status_ = Status::kInactive;
-        save_ir_baseline();
-        phase_ = Phase::kWait;
-        return;
+        c.drive(0.0, 0.0);
+        wait_for_peer(c);
+        return stay();
       }
-      if (now_s < phase_deadline_s_) return;
-      drive(0.0, 0.0);
-      phase_ = Phase::kSettle;
-      push_end_s_ = now_s;
-      push_end_seq_ = points_.seq;
-      return;
-    case Phase::kSettle: {
-      if (!settled(now_s)) {
-        if (now_s >= push_end_s_ + params_.settle_s + params_.observer_wait_s) {
-          status_ = Status::kInactive;
-          enter(BehaviorState::kReadyToPush, "no Observer points after push", now_s);
-        }
-        return;
+      if (now_s < push_end_s_) return stay();
+      c.drive(0.0, 0.0);
+      step_ = Step::kSettle;
+      settle_.start(c, now_s);
+      return stay();
+    case Step::kSettle:
+      return settle(c, now_s);
+    case Step::kSquare:
+      return square_up(c, now_s);
+    case Step::kWait:
+      c.drive(0.0, 0.0);
+      c.set_status(Status::kInactive);
+      if (baseline_.moved(c.senses().ir, c.params().ir_change_threshold)) {
+        return go_to(BehaviorState::kReposition, "IR changed: box moved");
       }
-      if (box_.delta_px <= params_.d1d2_threshold_px) {
-        status_ = Status::kInactive;
-        enter(BehaviorState::kReadyToPush, "aligned", now_s);
-      } else if (box_.delta_px < saved_.delta_px - params_.progress_min_px) {
-        // Δ shrank: this end is the right one. The box turned under the robot: square up to
-        // its face again (the thesis's loop re-docks before every push), keeping the turn.
-        saved_ = box_;
-        phase_ = Phase::kSquare;
-        square_phase_ = Phase::kMain;
-        state_deadline_s_ = now_s + params_.reposition_timeout_s;
-      } else {
-        status_ = Status::kInactive;
-        yield_until_s_ = now_s + params_.align_yield_s;
-        wrong_end_sign_ = saved_.d1_px > saved_.d2_px ? 1 : -1;
-        left_turn_for_memory_ = false;
-        enter(BehaviorState::kBackoff, "delta did not shrink: yield", now_s);
+      if (!c.any_peer(Status::kActive) && now_s >= yield_until_s_) {
+        return go_to(BehaviorState::kReadyToPush, "peer not active");
       }
-      return;
+      return stay();
+  }
+  return stay();
+}
+
+Next AlignBox::decide(StateContext& c, double now_s) {
+  const BehaviorParams& p = c.params();
+  const BoxMeasure& box = c.senses().box;
+  const bool held = c.any_peer(Status::kActive) || now_s < yield_until_s_;
+  if (!held && box.valid && memory_says_wrong_end(c)) yield_until_s_ = now_s + p.align_yield_s;
+  if (held || now_s < yield_until_s_) {
+    wait_for_peer(c);
+    return stay();
+  }
+  if (!box.valid) {
+    if (now_s >= entered_s_ + p.observer_wait_s) {
+      return go_to(BehaviorState::kBackoff, "no Observer points");
     }
-    case Phase::kSquare:
-      align_square_up(now_s);
-      return;
-    case Phase::kWait:
-      drive(0.0, 0.0);
-      status_ = Status::kInactive;
-      if (box_moved()) {
-        enter(BehaviorState::kReposition, "IR changed: box moved", now_s);
-      } else if (!any_peer(Status::kActive) && now_s >= yield_until_s_) {
-        enter(BehaviorState::kReadyToPush, "peer not active", now_s);
-      }
-      return;
-    default:
-      phase_ = Phase::kMain;
-      return;
+    return stay();
   }
+  c.set_status(Status::kActive);
+  saved_ = box;
+  start_push(c, now_s);
+  return stay();
 }
 
-void Controller::start_align_push(double now_s) {
-  drive(params_.push_speed_mps, params_.push_speed_mps);
-  phase_ = Phase::kPush;
-  phase_deadline_s_ = now_s + params_.align_push_s;
-}
-
-void Controller::align_square_up(double now_s) {
-  const Squaring result = now_s >= state_deadline_s_ ? Squaring::kNotAFace : square_up(now_s);
-  if (result == Squaring::kDocked) {
-    start_align_push(now_s);
-  } else if (result == Squaring::kNotAFace) {
-    status_ = Status::kInactive;
-    enter(BehaviorState::kBackoff, "lost the box face while aligning", now_s);
+Next AlignBox::settle(StateContext& c, double now_s) {
+  const BehaviorParams& p = c.params();
+  const BoxMeasure& box = c.senses().box;
+  if (!settle_.settled(c, now_s)) {
+    if (settle_.gave_up(c, now_s)) {
+      return go_to(BehaviorState::kReadyToPush, "no Observer points after push");
+    }
+    return stay();
   }
-}
-
-void Controller::tick_cooperative(double now_s) {
-  switch (phase_) {
-    case Phase::kWait:
-      drive(0.0, 0.0);
-      status_ = Status::kWaiting;
-      // Start check first: a peer that started a tick earlier moves the box a little.
-      if (all_peers(Status::kWaiting) && box_.valid) {
-        saved_ = box_;
-        last_push_s_ = push_duration_s(params_, box_.d1_px, box_.d2_px);
-        drive(params_.push_speed_mps, params_.push_speed_mps);
-        phase_ = Phase::kPush;
-        phase_deadline_s_ = now_s + last_push_s_;
-      } else if (box_moved()) {
-        status_ = Status::kInactive;
-        enter(BehaviorState::kBackoff, "box moved while waiting", now_s);
-      } else if (now_s >= state_deadline_s_) {
-        status_ = Status::kInactive;
-        enter(BehaviorState::kBackoff, "peer wait timeout", now_s);
-      }
-      return;
-    case Phase::kPush:
-      // Keep publishing WAITING so a peer that is a tick late still sees us ready.
-      status_ = Status::kWaiting;
-      if (now_s < phase_deadline_s_) return;
-      drive(0.0, 0.0);
-      status_ = Status::kInactive;
-      phase_ = Phase::kSettle;
-      push_end_s_ = now_s;
-      push_end_seq_ = points_.seq;
-      return;
-    case Phase::kSettle:
-      status_ = Status::kInactive;
-      if (!settled(now_s)) {
-        if (now_s >= push_end_s_ + params_.settle_s + params_.observer_wait_s) {
-          enter(BehaviorState::kReadyToPush, "no Observer points after push", now_s);
-        }
-        return;
-      }
-      cooperative_push_done(now_s);
-      return;
-    default:
-      phase_ = Phase::kWait;
-      return;
+  if (box.delta_px <= p.d1d2_threshold_px) return go_to(BehaviorState::kReadyToPush, "aligned");
+  if (box.delta_px < saved_.delta_px - p.progress_min_px) {
+    // Δ shrank: this end is the right one. The box turned under the robot: square up to
+    // its face again (the thesis's loop re-docks before every push), keeping the turn.
+    saved_ = box;
+    step_ = Step::kSquare;
+    square_.reset();
+    square_end_s_ = now_s + p.reposition_timeout_s;
+    return stay();
   }
+  yield_until_s_ = now_s + p.align_yield_s;
+  c.wrong_end.sign = saved_.d1_px > saved_.d2_px ? 1 : -1;
+  c.wrong_end.left_turn = false;
+  return go_to(BehaviorState::kBackoff, "delta did not shrink: yield");
 }
 
-bool Controller::memory_says_wrong_end() {
-  if (params_.remember_wrong_end == 0 || wrong_end_sign_ == 0) return false;
-  const int sign = box_.d1_px > box_.d2_px ? 1 : -1;
-  if (sign != wrong_end_sign_ || left_turn_for_memory_) {
-    forget_wrong_end();  // tilted the other way, or the peer had its turn: try by trial again
+Next AlignBox::square_up(StateContext& c, double now_s) {
+  const SquareUp::Result result =
+      now_s >= square_end_s_ ? SquareUp::Result::kNotAFace : square_.step(c, now_s);
+  if (result == SquareUp::Result::kDocked) {
+    start_push(c, now_s);
+  } else if (result == SquareUp::Result::kNotAFace) {
+    return go_to(BehaviorState::kBackoff, "lost the box face while aligning");
+  }
+  return stay();
+}
+
+void AlignBox::start_push(StateContext& c, double now_s) {
+  c.drive(c.params().push_speed_mps, c.params().push_speed_mps);
+  step_ = Step::kPush;
+  push_end_s_ = now_s + c.params().align_push_s;
+}
+
+void AlignBox::wait_for_peer(StateContext& c) {
+  c.set_status(Status::kInactive);
+  baseline_.save(c.senses().ir);
+  step_ = Step::kWait;
+}
+
+bool AlignBox::memory_says_wrong_end(StateContext& c) {
+  WrongEndMemory& memory = c.wrong_end;
+  if (c.params().remember_wrong_end == 0 || memory.sign == 0) return false;
+  const BoxMeasure& box = c.senses().box;
+  const int sign = box.d1_px > box.d2_px ? 1 : -1;
+  if (sign != memory.sign || memory.left_turn) {
+    memory.forget();  // tilted the other way, or the peer had its turn: try by trial again
     return false;
   }
-  left_turn_for_memory_ = true;
+  memory.left_turn = true;
   return true;
 }
 
-void Controller::forget_wrong_end() {
-  wrong_end_sign_ = 0;
-  left_turn_for_memory_ = false;
+void CooperativePush::enter(StateContext& c, double now_s, bool /*resuming*/) {
+  wait_again(c, now_s);
 }
 
-void Controller::cooperative_push_done(double now_s) {
-  forget_wrong_end();
-  const bool progress = box_.mean_px() < saved_.mean_px() - params_.progress_min_px;
+void CooperativePush::wait_again(StateContext& c, double now_s) {
+  c.set_status(Status::kWaiting);
+  step_ = Step::kWait;
+  wait_end_s_ = now_s + c.params().peer_wait_timeout_s;
+  baseline_.save(c.senses().ir);
+}
+
+Next CooperativePush::tick(StateContext& c, double now_s) {
+  switch (step_) {
+    case Step::kWait:
+      return wait(c, now_s);
+    case Step::kPush:
+      // Keep publishing WAITING so a peer that is a tick late still sees us ready.
+      c.set_status(Status::kWaiting);
+      if (now_s < push_end_s_) return stay();
+      c.drive(0.0, 0.0);
+      c.set_status(Status::kInactive);
+      step_ = Step::kSettle;
+      settle_.start(c, now_s);
+      return stay();
+    case Step::kSettle:
+      c.set_status(Status::kInactive);
+      if (!settle_.settled(c, now_s)) {
+        if (settle_.gave_up(c, now_s)) {
+          return go_to(BehaviorState::kReadyToPush, "no Observer points after push");
+        }
+        return stay();
+      }
+      return push_done(c, now_s);
+  }
+  return stay();
+}
+
+Next CooperativePush::wait(StateContext& c, double now_s) {
+  const BehaviorParams& p = c.params();
+  const BoxMeasure& box = c.senses().box;
+  c.drive(0.0, 0.0);
+  c.set_status(Status::kWaiting);
+  // Start check first: a peer that started a tick earlier moves the box a little.
+  if (c.all_peers(Status::kWaiting) && box.valid) {
+    saved_ = box;
+    last_push_s_ = push_duration_s(p, box.d1_px, box.d2_px);
+    c.drive(p.push_speed_mps, p.push_speed_mps);
+    step_ = Step::kPush;
+    push_end_s_ = now_s + last_push_s_;
+  } else if (baseline_.moved(c.senses().ir, p.ir_change_threshold)) {
+    return go_to(BehaviorState::kBackoff, "box moved while waiting");
+  } else if (now_s >= wait_end_s_) {
+    return go_to(BehaviorState::kBackoff, "peer wait timeout");
+  }
+  return stay();
+}
+
+Next CooperativePush::push_done(StateContext& c, double now_s) {
+  const BehaviorParams& p = c.params();
+  const BoxMeasure& box = c.senses().box;
+  c.wrong_end.forget();
+  const bool progress = box.mean_px() < saved_.mean_px() - p.progress_min_px;
   stalled_pushes_ = progress ? 0 : stalled_pushes_ + 1;
-  if (stalled_pushes_ >= params_.stalled_push_limit) {
+  if (stalled_pushes_ >= p.stalled_push_limit) {
     // Pushing gets nowhere: back off to see the box again (the side test follows).
     stalled_pushes_ = 0;
-    enter(BehaviorState::kBackoff, "pushes made no progress", now_s);
-  } else if (box_.delta_px <= params_.d1d2_threshold_px && progress) {
-    if (backoff_after_this_push()) {
-      enter(BehaviorState::kBackoff, "push done: back off to see the box", now_s);
-      return;
+    return go_to(BehaviorState::kBackoff, "pushes made no progress");
+  }
+  if (box.delta_px <= p.d1d2_threshold_px && progress) {
+    if (backoff_after_this_push(c)) {
+      return go_to(BehaviorState::kBackoff, "push done: back off to see the box");
     }
     // Still aligned and closer: wait for the peer again and push again.
-    status_ = Status::kWaiting;
-    phase_ = Phase::kWait;
-    state_deadline_s_ = now_s + params_.peer_wait_timeout_s;
-    save_ir_baseline();
-  } else {
-    enter(BehaviorState::kReadyToPush,
-          box_.delta_px > params_.d1d2_threshold_px ? "delta above threshold after push"
-                                                    : "no progress after push",
-          now_s);
+    wait_again(c, now_s);
+    return stay();
   }
+  return go_to(BehaviorState::kReadyToPush, box.delta_px > p.d1d2_threshold_px
+                                                ? "delta above threshold after push"
+                                                : "no progress after push");
 }
 
-bool Controller::backoff_after_this_push() const {
-  if (params_.backoff_after_push != 2) return params_.backoff_after_push != 0;
+bool CooperativePush::backoff_after_this_push(const StateContext& c) const {
+  const BehaviorParams& p = c.params();
+  const Senses& s = c.senses();
+  if (p.backoff_after_push != 2) return p.backoff_after_push != 0;
   // Needed when the IR no longer shows the face square ahead, or the robot has slid from its end
   // of the box towards the middle (its next push would turn the box): re-dock from a distance.
-  if (!docked(params_.ir_hysteresis) || !self_.valid || !points_.marker_a.valid ||
-      !points_.marker_b.valid || distance_px(points_.marker_a, points_.marker_b) <= 0.0)
+  if (!c.docked(p.ir_hysteresis) || !s.self.valid || !s.points.marker_a.valid ||
+      !s.points.marker_b.valid || distance_px(s.points.marker_a, s.points.marker_b) <= 0.0)
     return true;
-  const double f = along_box_fraction(points_, self_);
-  return std::min(f, 1.0 - f) > params_.backoff_end_fraction;
+  const double f = along_box_fraction(s.points, s.self);
+  return std::min(f, 1.0 - f) > p.backoff_end_fraction;
 }
 
-void Controller::tick_backoff(double now_s) {
-  if (now_s < phase_deadline_s_) return;
-  drive(0.0, 0.0);
-  if (backoff_streak_ >= params_.backoff_stuck_count) {
-    backoff_streak_ = 0;
-    enter(BehaviorState::kJerk, "stuck: backoffs in a row", now_s);
-  } else if (blob_.seen) {
-    box_found_decide(now_s);
-  } else {
-    enter(BehaviorState::kSearch, "backed off, no red", now_s);
-  }
+void Backoff::enter(StateContext& c, double now_s, bool resuming) {
+  const BehaviorParams& p = c.params();
+  if (!resuming) ++c.backoff_streak;
+  const double speed = std::max(p.cruise_speed_mps, 1e-6);
+  c.drive(-p.cruise_speed_mps, -p.cruise_speed_mps);
+  end_s_ = now_s + p.backoff_distance_m / speed;
 }
 
-void Controller::tick_jerk(double now_s) {
-  if (now_s < phase_deadline_s_) return;
-  ++jerk_index_;
-  if (jerk_index_ >= params_.jerk_pulses) {
-    enter(BehaviorState::kBackoff, "jerk done", now_s);
-    return;
+Next Backoff::tick(StateContext& c, double now_s) {
+  if (now_s < end_s_) return stay();
+  c.drive(0.0, 0.0);
+  if (c.backoff_streak >= c.params().backoff_stuck_count) {
+    c.backoff_streak = 0;
+    return go_to(BehaviorState::kJerk, "stuck: backoffs in a row");
   }
+  if (c.senses().blob.seen) return red_seen(c);
+  return go_to(BehaviorState::kSearch, "backed off, no red");
+}
+
+void Jerk::enter(StateContext& c, double now_s, bool /*resuming*/) {
+  pulse_ = 0;
+  pulse_end_s_ = now_s + c.params().jerk_pulse_s;
+  c.drive(-c.params().turn_speed_mps, c.params().turn_speed_mps);
+}
+
+Next Jerk::tick(StateContext& c, double now_s) {
+  const BehaviorParams& p = c.params();
+  if (now_s < pulse_end_s_) return stay();
+  ++pulse_;
+  if (pulse_ >= p.jerk_pulses) return go_to(BehaviorState::kBackoff, "jerk done");
   // Alternate: even pulses turn left, odd pulses turn right.
-  const double v = jerk_index_ % 2 == 0 ? params_.turn_speed_mps : -params_.turn_speed_mps;
-  drive(-v, v);
-  phase_deadline_s_ = now_s + params_.jerk_pulse_s;
+  const double v = pulse_ % 2 == 0 ? p.turn_speed_mps : -p.turn_speed_mps;
+  c.drive(-v, v);
+  pulse_end_s_ = now_s + p.jerk_pulse_s;
+  return stay();
 }
 
+void Stopped::enter(StateContext& /*c*/, double /*now_s*/, bool /*resuming*/) {}
+
+Next Stopped::tick(StateContext& c, double /*now_s*/) {
+  c.drive(0.0, 0.0);
+  if (c.senses().observer_fresh) return go_to(resume_, "observer fresh", true);
+  return stay();
+}
+
+}  // namespace states
 }  // namespace coop

@@ -90,6 +90,44 @@ TEST(Reposition, DockedSquareIsReadyToPush) {
   EXPECT_EQ(rig.state(), BehaviorState::kReadyToPush);
 }
 
+TEST(Reposition, CreepSteeringFollowsItsParameters) {
+  // FL − FR = −10: by default u = −10/1000; with a 10-unit span u saturates at −creep_steer_max.
+  Rig rig;
+  rig.params.creep_steer_ir_span = 10.0;
+  rig.params.creep_steer_max = 0.25;
+  rig.robot.set_front_ir(300, 600, 310);
+  rig.start(BehaviorState::kReposition);
+  rig.tick();
+  rig.tick();
+  EXPECT_NEAR(rig.robot.wheels().left_mps, 1.25 * rig.params.creep_speed_mps, 1e-12);
+  EXPECT_NEAR(rig.robot.wheels().right_mps, 0.75 * rig.params.creep_speed_mps, 1e-12);
+}
+
+TEST(Reposition, SquaringPulseLengthFollowsItsParameters) {
+  // |FL − FR| = 100 (not square) of a 500-unit span: 0.2 of a pulse, raised to
+  // square_pulse_min_fraction.
+  const auto pulse_ticks = [](double min_fraction) {
+    Rig rig;
+    rig.dt_s = 0.01;
+    rig.params.reposition_pulse_s = 1.0;
+    rig.params.square_pulse_min_fraction = min_fraction;
+    rig.robot.set_front_ir(550, 950, 450);
+    rig.start(BehaviorState::kReposition);
+    rig.tick();
+    rig.tick();
+    EXPECT_LT(rig.robot.wheels().left_mps, 0.0);  // turning left, toward the higher diagonal
+    int ticks = 0;
+    while (rig.robot.wheels().left_mps < 0.0 && ticks < 1000) {
+      rig.tick();
+      ++ticks;
+    }
+    return ticks;
+  };
+  const int short_pulse = pulse_ticks(0.3), long_pulse = pulse_ticks(0.6);
+  EXPECT_NEAR(short_pulse, 30, 2);
+  EXPECT_NEAR(long_pulse, 60, 2);
+}
+
 TEST(Reposition, JerksTowardsTheNearerSide) {
   Rig rig;
   rig.robot.set_front_ir(1000, 950, 700);  // the left side is nearer

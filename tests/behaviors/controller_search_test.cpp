@@ -138,6 +138,31 @@ TEST(GoAround, FollowsTheOutlineUntilOnTheCorrectSide) {
   EXPECT_EQ(rig.last_transition().stimulus, "far side reached, red seen");
 }
 
+TEST(GoAround, SpeedAndArcFollowTheirParameters) {
+  Rig rig;
+  rig.params.go_around_speed_fraction = 0.25;
+  rig.params.go_around_arc_fraction = 0.5;
+  rig.robot.observer().robots.push_back(RobotPoint{1, PixelPoint{700, 300, true}});
+  place_box(rig);
+  rig.robot.set_front_ir(200, 200, 200);  // no red: close in straight
+  rig.start(BehaviorState::kGoAround);
+  rig.run_for(0.2);
+  const double v = 0.25 * rig.params.cruise_speed_mps;
+  EXPECT_NEAR(rig.robot.wheels().left_mps, v, 1e-12);
+  EXPECT_NEAR(rig.robot.wheels().right_mps, v, 1e-12);
+  const int target = static_cast<int>(ir_value_at_distance(rig.params.go_around_distance_m));
+  rig.robot.set_front_ir(target + 20, target + 40, target + 20);
+  rig.tick();
+  rig.run_for(2.5);  // the quarter turn
+  // The side lost (nothing above the value at go_around_lost_ratio times the distance).
+  rig.robot.set_front_ir(100, 100, 100);
+  rig.robot.set_ir(IrReadings::kRight, 100);
+  rig.tick();
+  EXPECT_EQ(rig.state(), BehaviorState::kGoAround);
+  EXPECT_NEAR(rig.robot.wheels().left_mps, v, 1e-12);
+  EXPECT_NEAR(rig.robot.wheels().right_mps, 0.5 * v, 1e-12);
+}
+
 TEST(GoAround, FollowingAWallAwayFromTheBoxGivesUp) {
   Rig rig;
   rig.robot.observer().robots.push_back(RobotPoint{1, PixelPoint{700, 300, true}});

@@ -35,6 +35,21 @@ TEST(BehaviorParamsTable, EveryKeyRoundTrips) {
   EXPECT_EQ(check_behavior_params(BehaviorParams{}), "");
 }
 
+TEST(BehaviorParamsTable, FormerlyHardCodedTunablesKeepTheirValues) {
+  // The constants the states used before they became parameters: same defaults, same runs.
+  const BehaviorParams p;
+  EXPECT_EQ(p.creep_steer_ir_span, 1000.0);
+  EXPECT_EQ(p.creep_steer_max, 0.5);
+  EXPECT_EQ(p.square_pulse_ir_span, 500.0);
+  EXPECT_EQ(p.square_pulse_min_fraction, 0.3);
+  EXPECT_EQ(p.go_around_lost_ratio, 2.5);
+  EXPECT_EQ(p.go_around_speed_fraction, 0.5);
+  EXPECT_EQ(p.go_around_steer_max, 0.8);
+  EXPECT_EQ(p.go_around_arc_fraction, 0.25);
+  // Wheel speeds go up to the Khepera IV's closed-loop limit, 1200 units of 0.678181 mm/s.
+  EXPECT_NEAR(find_behavior_param("cruise_speed_mps")->max_value, 1200 * 0.678181e-3, 1e-12);
+}
+
 TEST(BehaviorParamsTable, RejectsUnknownAndOutOfRange) {
   BehaviorParams p;
   EXPECT_NE(set_behavior_param(p, "no_such_key", 1.0).find("unknown"), std::string::npos);

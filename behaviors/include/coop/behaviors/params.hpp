@@ -54,9 +54,18 @@ struct BehaviorParams {
   /// against the round peer both diagonals read near the floor baseline (about 90).
   double ir_face_min_diagonal = 200.0;
   double reposition_pulse_s = 0.15;  ///< REPOSITION: one squaring turn pulse
-  double settle_s = 0.5;             ///< after a push: let the box stop before reading the Observer
-  double observer_wait_s = 5.0;      ///< wait this long for valid Observer points, then give up
-  double align_yield_s = 3.0;        ///< ALIGN: after yielding, leave the peer this long to start
+  /// REPOSITION creep: steering u = clamp((FL − FR) / creep_steer_ir_span, ±creep_steer_max);
+  /// the wheels run at creep_speed_mps · (1 ∓ u). The span is in IR units, u a fraction.
+  double creep_steer_ir_span = 1000.0;
+  double creep_steer_max = 0.5;
+  /// REPOSITION squaring: a turn pulse lasts reposition_pulse_s · clamp(|FL − FR| /
+  /// square_pulse_ir_span, square_pulse_min_fraction, 1): shorter near square, so the robot
+  /// does not swing past the band. The span is in IR units.
+  double square_pulse_ir_span = 500.0;
+  double square_pulse_min_fraction = 0.3;
+  double settle_s = 0.5;         ///< after a push: let the box stop before reading the Observer
+  double observer_wait_s = 5.0;  ///< wait this long for valid Observer points, then give up
+  double align_yield_s = 3.0;    ///< ALIGN: after yielding, leave the peer this long to start
   double progress_min_px = 2.0;  ///< change of Δ or box distance that counts as progress, pixels
   int backoff_stuck_count = 3;   ///< BACKOFFs in a row (no docking between) that lead to JERK
   /// COOPERATIVE PUSHes in a row without progress after which the robot backs off to look
@@ -78,6 +87,14 @@ struct BehaviorParams {
   double go_around_extra_s =
       3.0;  ///< GO AROUND BOX: keep following this long once on the right side
   double go_around_lost_s = 6.0;  ///< GO AROUND BOX: box out of IR range this long → SEARCH
+  /// GO AROUND BOX: the box is out of IR range beyond this multiple of go_around_distance_m.
+  double go_around_lost_ratio = 2.5;
+  double go_around_speed_fraction = 0.5;  ///< GO AROUND BOX speed, fraction of cruise_speed_mps
+  /// GO AROUND BOX wall following: the largest steering, fraction of the go-around speed.
+  double go_around_steer_max = 0.8;
+  /// GO AROUND BOX, side lost: the right wheel runs at this fraction of the go-around speed (an
+  /// arc right around the box's end).
+  double go_around_arc_fraction = 0.25;
   /// A peer's flag not heard for this long counts as INACTIVE: a silent peer (lost datagrams, a
   /// dead robot) can never hold us waiting as ACTIVE or lure us into pushing as WAITING.
   double peer_max_age_s = 1.0;

@@ -1,0 +1,165 @@
+// What every behaviour state sees: this tick's readings, the wheel command and flag it sets,
+// and the little memory that outlives one state. Internal to behaviors/. C++14.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <vector>
+
+#include "coop/behaviors/box_math.hpp"
+#include "coop/behaviors/controller.hpp"
+#include "coop/behaviors/params.hpp"
+#include "coop/behaviors/red_blob.hpp"
+#include "coop/platform/robot.hpp"
+
+namespace coop {
+namespace states {
+
+/// One tick's readings, as the controller's sensing step left them.
+struct Senses {
+  ObserverPoints points;
+  bool observer_fresh = false;
+  BoxMeasure box;      ///< this tick's D1, D2, Δ (may be invalid)
+  BoxMeasure measure;  ///< the last valid one
+  PixelPoint self;     ///< our top marker in the Observer image
+  IrReadings ir;
+  RedBlob blob;
+  std::vector<PeerStatus> peers;  ///< the others' flags, stale ones taken as INACTIVE
+};
+
+/// Sign of D1 − D2 when our ALIGN push last made Δ grow (remember_wrong_end): ALIGN writes
+/// it, COOPERATIVE PUSH and GO AROUND BOX forget it.
+struct WrongEndMemory {
+  int sign = 0;            ///< 0: nothing remembered
+  bool left_turn = false;  ///< already left one turn to the peer because of it
+  void forget() {
+    sign = 0;
+    left_turn = false;
+  }
+};
+
+/// A state's answer to a tick: stay, or go to `state` (whose entry runs at once).
+struct Next {
+  bool go = false;
+  BehaviorState state = BehaviorState::kSearch;
+  const char* stimulus = "";
+  bool resuming = false;  ///< back from STOPPED: the entry does not count a new BACKOFF
+};
+inline Next stay() {
+  return Next();
+}
+// Field by field: GCC 4.9 (the Khepera SDK's) does not aggregate-initialise a struct with
+// default member initialisers.
+inline Next go_to(BehaviorState state, const char* stimulus, bool resuming = false) {
+  Next next;
+  next.go = true;
+  next.state = state;
+  next.stimulus = stimulus;
+  next.resuming = resuming;
+  return next;
+}
+
+/// The shared part of the controller that states read and write.
+class StateContext {
+ public:
+  StateContext(const BehaviorParams& params, int robot_id) : params_(params), robot_id_(robot_id) {}
+
+  const BehaviorParams& params() const { return params_; }
+  const Senses& senses() const { return senses_; }
+  Senses& senses_to_fill() { return senses_; }
+
+  void drive(double left_mps, double right_mps) {
+    left_mps_ = left_mps;
+    right_mps_ = right_mps;
+  }
+  /// Starts a timed spin in place (counter-clockwise for ccw_rad > 0); returns its length, s.
+  double spin(double ccw_rad);
+  double left_mps() const { return left_mps_; }
+  double right_mps() const { return right_mps_; }
+
+  Status status() const { return status_; }
+  void set_status(Status status) { status_ = status; }
+
+  /// BACKOFFs in a row since the robot last docked.
+  int backoff_streak = 0;
+  WrongEndMemory wrong_end;
+
+  // Questions on this tick's readings.
+  int ir_front() const;
+  int ir_front_max() const;  ///< largest of front-left, front and front-right
+  int ir_diff() const;       ///< IR_FL − IR_FR
+  /// IR_FRONT > max and |IR_FL − IR_FR| ≤ δ (or a diagonal sees past the box's end); `slack`
+  /// widens both bands (hysteresis once docked).
+  bool docked(double slack = 0.0) const;
+  /// Front against something, no diagonal on a flat face, one diagonal above the floor: the box's
+  /// end met at a slant (against the round peer both diagonals read the floor).
+  bool grazing_box_end() const;
+  /// A diagonal sees a flat face: against the round peer (or a post) both diagonals read
+  /// near the floor baseline although the front sensor is pressed against it.
+  bool facing_flat_face() const;
+  bool any_peer(Status status) const;
+  bool all_peers(Status status) const;
+  bool lower_id_peer_active() const;
+
+ private:
+  const BehaviorParams& params_;
+  int robot_id_;
+  Senses senses_;
+  double left_mps_ = 0.0;
+  double right_mps_ = 0.0;
+  Status status_ = Status::kInactive;
+};
+
+/// One state of the machine: it owns its memory, and the controller runs its entry on every
+/// transition into it and its tick while it is current.
+class State {
+ public:
+  virtual ~State() = default;
+  /// The controller has already stopped the wheels and set INACTIVE.
+  virtual void enter(StateContext& c, double now_s, bool resuming) = 0;
+  virtual Next tick(StateContext& c, double now_s) = 0;
+};
+
+/// The front IR values when a wait began: a change means the box moved.
+class IrBaseline {
+ public:
+  void save(const IrReadings& ir);
+  bool moved(const IrReadings& ir, double threshold) const;
+
+ private:
+  std::array<int, 3> value_{};  ///< front-left, front, front-right
+};
+
+/// After a push: let the box stop, then wait for an Observer frame taken after that.
+class PushSettle {
+ public:
+  void start(const StateContext& c, double now_s);
+  /// Settle time over and a fresh valid Observer frame.
+  bool settled(const StateContext& c, double now_s) const;
+  /// No valid frame for observer_wait_s after settling.
+  bool gave_up(const StateContext& c, double now_s) const;
+
+ private:
+  double end_s_ = 0.0;
+  std::uint32_t end_seq_ = 0;
+};
+
+/// Creeping up to the box and squaring up to its face by turn pulses (REPOSITION, and ALIGN
+/// between its pushes), with its own step so a state can square up inside one of its steps.
+class SquareUp {
+ public:
+  enum class Result : std::uint8_t { kMoving, kDocked, kNotAFace };
+  void reset() { step_ = Step::kDecide; }
+  Result step(StateContext& c, double now_s);
+
+ private:
+  enum class Step : std::uint8_t { kDecide, kPulse, kPause };
+  Step step_ = Step::kDecide;
+  double deadline_s_ = 0.0;
+};
+
+/// Red (re)found: GO AROUND BOX when the Observer shows us on the wrong side, else APPROACH.
+Next red_seen(const StateContext& c);
+
+}  // namespace states
+}  // namespace coop
