@@ -60,7 +60,7 @@ const BehaviorParamInfo kTable[] = {
     COOP_REAL(creep_steer_max, 0.0, 1.0,
               "reposition creep: largest steering, fraction of creep speed"),
     COOP_REAL(square_pulse_ir_span, 1.0, 5000.0,
-              "reposition: |FL − FR| for a whole squaring pulse, IR units"),
+              "reposition: FL − FR difference for a whole squaring pulse, IR units"),
     COOP_REAL(square_pulse_min_fraction, 0.01, 1.0,
               "reposition: shortest squaring pulse, fraction of the pulse"),
     COOP_REAL(settle_s, 0.0, 60.0, "settle after a push, s"),
