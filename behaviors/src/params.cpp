@@ -3,6 +3,8 @@
 #include <cmath>
 #include <sstream>
 
+#include "coop/platform/units.hpp"
+
 namespace coop {
 namespace {
 
@@ -25,10 +27,10 @@ const BehaviorParamInfo kTable[] = {
     COOP_REAL(reposition_timeout_s, 0.0, 600.0, "reposition timeout, s"),
     COOP_REAL(approach_timeout_s, 0.0, 600.0, "approach timeout, s"),
     COOP_REAL(backoff_distance_m, 0.0, 1.0, "backoff distance, m"),
-    COOP_REAL(cruise_speed_mps, 0.0, 0.81, "cruise speed, m/s"),
-    COOP_REAL(push_speed_mps, 0.0, 0.81, "push speed, m/s"),
-    COOP_REAL(creep_speed_mps, 0.0, 0.81, "creep speed, m/s"),
-    COOP_REAL(turn_speed_mps, 0.0, 0.81, "turn wheel speed, m/s"),
+    COOP_REAL(cruise_speed_mps, 0.0, kKh4MaxSpeedMps, "cruise speed, m/s"),
+    COOP_REAL(push_speed_mps, 0.0, kKh4MaxSpeedMps, "push speed, m/s"),
+    COOP_REAL(creep_speed_mps, 0.0, kKh4MaxSpeedMps, "creep speed, m/s"),
+    COOP_REAL(turn_speed_mps, 0.0, kKh4MaxSpeedMps, "turn wheel speed, m/s"),
     COOP_REAL(steer_gain, 0.0, 2.0, "approach steering bias, fraction of cruise"),
     COOP_REAL(jerk_pulse_s, 0.01, 10.0, "jerk pulse, s"),
     COOP_INT(jerk_pulses, 1, 100, "pulses per jerk"),
@@ -53,6 +55,14 @@ const BehaviorParamInfo kTable[] = {
               "other diagonal when docked at the box end, IR units"),
     COOP_REAL(ir_face_min_diagonal, 0.0, 1023.0, "a diagonal at least this when docked, IR units"),
     COOP_REAL(reposition_pulse_s, 0.01, 10.0, "reposition squaring pulse, s"),
+    COOP_REAL(creep_steer_ir_span, 1.0, 5000.0,
+              "reposition creep: FL − FR that steers fully, IR units"),
+    COOP_REAL(creep_steer_max, 0.0, 1.0,
+              "reposition creep: largest steering, fraction of creep speed"),
+    COOP_REAL(square_pulse_ir_span, 1.0, 5000.0,
+              "reposition: FL − FR difference for a whole squaring pulse, IR units"),
+    COOP_REAL(square_pulse_min_fraction, 0.01, 1.0,
+              "reposition: shortest squaring pulse, fraction of the pulse"),
     COOP_REAL(settle_s, 0.0, 60.0, "settle after a push, s"),
     COOP_REAL(observer_wait_s, 0.0, 600.0, "wait for valid Observer points, s"),
     COOP_REAL(align_yield_s, 0.0, 600.0, "align yield hold-off, s"),
@@ -68,6 +78,12 @@ const BehaviorParamInfo kTable[] = {
     COOP_REAL(go_around_timeout_s, 0.0, 600.0, "go-around timeout, s"),
     COOP_REAL(go_around_extra_s, 0.0, 60.0, "go-around extra follow time, s"),
     COOP_REAL(go_around_lost_s, 0.0, 600.0, "go-around lost-box timeout, s"),
+    COOP_REAL(go_around_lost_ratio, 1.0, 10.0,
+              "go-around: box out of IR range beyond this many clearances"),
+    COOP_REAL(go_around_speed_fraction, 0.01, 1.0, "go-around speed, fraction of cruise"),
+    COOP_REAL(go_around_steer_max, 0.0, 1.0, "go-around largest steering, fraction of its speed"),
+    COOP_REAL(go_around_arc_fraction, 0.0, 1.0,
+              "go-around side lost: right wheel, fraction of its speed"),
     COOP_REAL(peer_max_age_s, 0.05, 600.0, "a peer flag older than this counts as INACTIVE, s"),
 };
 
