@@ -8,7 +8,8 @@ target_link_libraries(coop_results PUBLIC coop::sim_headers coop::behaviors ${Op
 
 # The closed loop of one trial: placement, stepping, ticking, rendering, Observer, stop conditions.
 add_library(coop_trial STATIC src/placement.cpp src/stop.cpp src/trial.cpp src/trial_metrics.cpp
-                       src/realtime_trial.cpp src/loop_parts.cpp)
+                       src/realtime_trial.cpp src/loop_parts.cpp src/media_sink.cpp
+                       src/overhead_observer.cpp src/trial_links.cpp)
 add_library(coop::trial ALIAS coop_trial)
 target_link_libraries(coop_trial PUBLIC coop::results coop::sim_headers coop::render coop::robot_link
                       PRIVATE coop::platform_sim coop::world coop::observer coop::projected coop::net coop::scenario

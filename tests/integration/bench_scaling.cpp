@@ -44,12 +44,13 @@ void BM_RobotScaling(benchmark::State& state) {
   cv::setNumThreads(1);
   const int n = static_cast<int>(state.range(0));
   const coop::sim::Scenario sc = crowd(n);
+  coop::trial::SharedRenderContext gl;
   coop::trial::TrialOutput out;
   double wall = 0, cpu = 0;
   for (auto _ : state) {
     const auto t0 = std::chrono::steady_clock::now();
     const double c0 = cpu_s();
-    out = coop::trial::run_trial(sc, {});
+    out = coop::trial::run_trial(sc, {}, gl);
     cpu = cpu_s() - c0;
     wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     state.SetIterationTime(wall);

@@ -62,9 +62,10 @@ ChildResult run_in_child(const std::vector<coop::sim::Override>& overrides, int 
       const coop::sim::Scenario sc = coop::sim::load_scenario("scenarios/exp_a.yaml", overrides);
       coop::trial::TrialOptions opt;
       opt.trial = trial;
+      coop::trial::SharedRenderContext gl;  // created in the timed part, as a worker's is
       const auto t0 = std::chrono::steady_clock::now();
       const double c0 = thread_cpu_s();
-      const coop::trial::TrialOutput out = coop::trial::run_trial(sc, opt);
+      const coop::trial::TrialOutput out = coop::trial::run_trial(sc, opt, gl);
       r.cpu_s = thread_cpu_s() - c0;
       r.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
       r.sim_s = out.record.sim_time_s;

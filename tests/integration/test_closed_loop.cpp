@@ -5,6 +5,7 @@
 #include "coop/sim/scenario_loader.hpp"
 #include "coop/trial/trial.hpp"
 #include "sanitizer_skip.hpp"
+#include "trial_context.hpp"
 
 namespace coop::trial {
 namespace {
@@ -13,7 +14,7 @@ namespace {
 TrialOutput shipped_trial(const char* file, int trial) {
   TrialOptions opt;
   opt.trial = trial;
-  return run_trial(sim::load_scenario(file), opt);
+  return run_trial(sim::load_scenario(file), opt, coop::test_support::trial_render_context());
 }
 
 TEST(ClosedLoop, ExpATrialReachesTheGoalWithinItsTimeLimit) {
@@ -38,7 +39,7 @@ TrialOutput short_trial(std::uint64_t base_seed) {
   TrialOptions opt;
   opt.trial = 2;
   opt.base_seed = base_seed;
-  return run_trial(sc, opt);
+  return run_trial(sc, opt, coop::test_support::trial_render_context());
 }
 
 TEST(ClosedLoop, ExpCTrialReachesTheGoalAcrossArena2) {
@@ -75,7 +76,7 @@ TEST(ClosedLoop, SameSeedSameTrajectoryOtherSeedDiffers) {
 TEST(ClosedLoop, DockedRobotsStartBehindTheBoxAndPush) {
   const sim::Scenario sc =
       sim::load_scenario("scenarios/exp_a.yaml", {{"experiment.time_limit_s", "20"}});
-  const TrialOutput out = run_trial(sc, TrialOptions{});
+  const TrialOutput out = run_trial(sc, TrialOptions{}, coop::test_support::trial_render_context());
   ASSERT_FALSE(out.trace.samples.empty());
   const TraceSample& first = out.trace.samples.front();
   const TraceSample& last = out.trace.samples.back();

@@ -6,6 +6,7 @@
 #include "coop/sim/scenario_loader.hpp"
 #include "coop/trial/trial.hpp"
 #include "sanitizer_skip.hpp"
+#include "trial_context.hpp"
 
 namespace coop::trial {
 namespace {
@@ -13,7 +14,8 @@ namespace {
 TrialOutput exp_a(const std::vector<sim::Override>& overrides, int trial = 0) {
   TrialOptions opt;
   opt.trial = trial;
-  return run_trial(sim::load_scenario("scenarios/exp_a.yaml", overrides), opt);
+  return run_trial(sim::load_scenario("scenarios/exp_a.yaml", overrides), opt,
+                   coop::test_support::trial_render_context());
 }
 
 TEST(LossyLoop, ExpATrialSucceedsWith30PercentLossOnEveryDatagram) {
@@ -73,7 +75,8 @@ TEST(LossyLoop, DuplicatedReorderedAndDelayedDatagramsOverUdp) {
 
 TEST(LossyLoop, AScenarioWithoutRobotsFailsBeforeItStarts) {
   try {
-    run_trial(sim::load_scenario_text("arena: {name: empty}\n", "norobots.yaml"), TrialOptions{});
+    run_trial(sim::load_scenario_text("arena: {name: empty}\n", "norobots.yaml"), TrialOptions{},
+              coop::test_support::trial_render_context());
     FAIL() << "no error";
   } catch (const std::runtime_error& e) {
     EXPECT_NE(std::string(e.what()).find("norobots.yaml: robots: none given"), std::string::npos)

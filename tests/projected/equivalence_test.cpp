@@ -20,6 +20,7 @@
 #include "coop/sim/world.hpp"
 #include "coop/trial/trial.hpp"
 #include "coop/trial/trial_metrics.hpp"
+#include "trial_context.hpp"
 
 namespace coop::sim {
 namespace {
@@ -72,7 +73,8 @@ std::vector<WorldSnapshot> snapshots(const Scenario& sc) {
   Scenario fast = sc;
   fast.observer.mode = fast.eye.mode = SensingMode::kProjected;
   trial::TrialOptions opt;
-  const trial::TrialOutput run = trial::run_trial(fast, opt);
+  const trial::TrialOutput run =
+      trial::run_trial(fast, opt, coop::test_support::trial_render_context());
   const auto& samples = run.trace.samples;
   for (std::size_t i = 1; i < samples.size(); i += std::max<std::size_t>(1, samples.size() / 12)) {
     WorldSnapshot s = start;

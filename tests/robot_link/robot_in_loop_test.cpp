@@ -6,6 +6,7 @@
 #include "../scenario/temp_files.hpp"
 #include "coop/sim/scenario_loader.hpp"
 #include "coop/trial/realtime_trial.hpp"
+#include "trial_context.hpp"
 
 namespace {
 
@@ -23,7 +24,8 @@ TEST(RobotInLoop, TwoCoopRobotProcessesRunAndStopCleanly) {
   // The plumbing is under test, not the machine: ctest runs without coop's SCHED_RR, alongside
   // other tests, so a 0.2 s watchdog could fire on a busy machine.
   o.robot_watchdog_s = 2.0;
-  const auto out = coop::trial::run_realtime_trial(short_push(6.0), o);
+  const auto out = coop::trial::run_realtime_trial(short_push(6.0), o,
+                                                   coop::test_support::trial_render_context());
   const auto& rt = out.realtime;
   EXPECT_NEAR(rt.sim_s, 6.0, 0.02);
   EXPECT_EQ(out.trial.record.outcome, coop::trial::Outcome::kTimeout);  // 6 s is too short
@@ -51,7 +53,7 @@ TEST(RobotInLoop, ARobotThatDiesAtStartIsReported) {
   o.robot_command = {"sh", "-c", "exit 5"};  // the robot file becomes $0: ignored
   o.work_dir = files.path("robots");
   try {
-    coop::trial::run_realtime_trial(short_push(2.0), o);
+    coop::trial::run_realtime_trial(short_push(2.0), o, coop::test_support::trial_render_context());
     FAIL() << "expected an error";
   } catch (const std::runtime_error& e) {
     EXPECT_NE(std::string(e.what()).find("exited with code 5 before connecting"), std::string::npos)
@@ -65,7 +67,9 @@ TEST(RobotInLoop, ARobotThatNeverConnectsTimesOut) {
   o.robot_command = {"sleep", "30"};
   o.work_dir = files.path("robots");
   o.startup_timeout_s = 0.3;
-  EXPECT_THROW(coop::trial::run_realtime_trial(short_push(2.0), o), std::runtime_error);
+  EXPECT_THROW(coop::trial::run_realtime_trial(short_push(2.0), o,
+                                               coop::test_support::trial_render_context()),
+               std::runtime_error);
 }
 
 }  // namespace

@@ -6,3 +6,4 @@ coop_add_test(test_trial_units SOURCES test_placement.cpp test_stop.cpp test_sim
               LIBS coop::trial coop::platform_sim coop::scenario coop::world)
 coop_add_test(test_observer_endon SOURCES test_observer_endon.cpp
               LIBS coop::trial coop::scenario coop::render coop::observer)
+coop_add_test(test_trial_object SOURCES test_trial_object.cpp LIBS coop::trial coop::scenario)

@@ -99,7 +99,8 @@ int cmd_run(const RunOptions& o) {
   }
   trial::TrialOutput out;
   try {
-    out = trial::run_trial(sc, topt);
+    trial::SharedRenderContext gl;  // this process's one trial draws with it
+    out = trial::run_trial(sc, topt, gl);
   } catch (const std::exception& e) {
     save_error_record(sc, o, e.what());
     throw;

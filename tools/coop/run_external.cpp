@@ -134,7 +134,8 @@ int cmd_run_external(const RunOptions& o) {
   const std::string scheduling = set_realtime_scheduling(o.rt_priority);
   trial::RealtimeOutput out;
   try {
-    out = trial::run_realtime_trial(sc, ro);
+    trial::SharedRenderContext gl;
+    out = trial::run_realtime_trial(sc, ro, gl);
   } catch (const std::exception& e) {
     save_error_record(sc, o, e.what());
     throw;

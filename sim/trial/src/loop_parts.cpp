@@ -1,9 +1,31 @@
 #include "loop_parts.hpp"
 
+#include "coop/trial/rng.hpp"
 #include "coop/trial/trial.hpp"
 #include "coop/trial/trial_metrics.hpp"
 
 namespace coop::trial {
+
+PlacedTrial place_trial(const sim::Scenario& scenario, int trial,
+                        std::optional<std::uint64_t> base_seed) {
+  PlacedTrial p;
+  p.seed = trial_seed(base_seed.value_or(scenario.experiment.seed), trial);
+  p.placement = draw_placement(scenario, derive_seed(p.seed, kPlacement));
+  p.scenario = apply_placement(scenario, p.placement);
+  p.scenario.floor = draw_floor(p.scenario, p.placement, derive_seed(p.seed, kFloor));
+  return p;
+}
+
+bool trial_over(const sim::Scenario& sc, const sim::WorldSnapshot& snap,
+                const ObserverPoints* latest, StopCheck& stop) {
+  stop = check_stop(sc, snap, latest);
+  if (stop.stop) return true;
+  if (snap.time_s >= sc.experiment.time_limit_s) {
+    stop.reason = "time limit";
+    return true;
+  }
+  return false;
+}
 
 void fill_record_start(TrialRecord& rec, const sim::Scenario& scenario, const sim::Scenario& placed,
                        int trial, std::uint64_t seed, const Placement& placement) {

@@ -6,13 +6,13 @@
 #include <chrono>
 #include <cmath>
 #include <cstdint>
+#include <optional>
 #include <stdexcept>
 
 #include "coop/observer/detector.hpp"
 #include "coop/platform/types.hpp"
 #include "coop/sim/geometry.hpp"
 #include "coop/sim/render/camera_model.hpp"
-#include "coop/sim/render/render_context.hpp"
 #include "coop/sim/render/scene_renderer.hpp"
 #include "coop/sim/scenario.hpp"
 #include "coop/sim/world.hpp"
@@ -44,12 +44,6 @@ enum Stream : std::uint64_t {
   kController = 16
 };
 
-// One OSMesa context per process: creation compiles shaders (tens of ms); trials reuse it.
-inline sim::render::RenderContext& render_context() {
-  static sim::render::RenderContext context;
-  return context;
-}
-
 // A periodic event on the physics step grid: due at steps round(n · physics_hz / rate_hz).
 class StepSchedule {
  public:
@@ -73,6 +67,19 @@ inline double seconds_since(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
 
+/// Adds the host seconds of its scope to `total` (one of the loop's LoopTimes fields).
+class ScopedTimer {
+ public:
+  explicit ScopedTimer(double& total) : total_(total), start_(std::chrono::steady_clock::now()) {}
+  ~ScopedTimer() { total_ += seconds_since(start_); }
+  ScopedTimer(const ScopedTimer&) = delete;
+  ScopedTimer& operator=(const ScopedTimer&) = delete;
+
+ private:
+  double& total_;
+  std::chrono::steady_clock::time_point start_;
+};
+
 inline std::uint64_t mix_hash(std::uint64_t h, std::uint64_t v) {
   h ^= v + 0x9E3779B97F4A7C15ull + (h << 6) + (h >> 2);
   return h;
@@ -92,6 +99,22 @@ inline TraceSample sample_of(const sim::Scenario& sc, const sim::WorldSnapshot& 
   for (const sim::RobotSnapshot& r : snap.robots) s.robots.push_back(r.pose);
   return s;
 }
+
+/// A trial's seed, its drawn placement and the scenario with the placement (and its floor)
+/// applied: what both trial runners start from.
+struct PlacedTrial {
+  std::uint64_t seed = 0;
+  Placement placement;
+  sim::Scenario scenario;
+};
+/// Throws PlacementError when no placement can be drawn.
+PlacedTrial place_trial(const sim::Scenario& scenario, int trial,
+                        std::optional<std::uint64_t> base_seed);
+
+/// After a physics step: the stop conditions on `snapshot` (and the last frame's points, if
+/// any) into `stop`; true when the trial is over, by a stop condition or the time limit.
+bool trial_over(const sim::Scenario& placed, const sim::WorldSnapshot& snapshot,
+                const ObserverPoints* latest, StopCheck& stop);
 
 /// The record's fields known before the trial runs: which trial, its seed and placement, sizes.
 /// `scenario` is the file as loaded, `placed` the scenario with the placement applied.
@@ -123,6 +146,20 @@ class FrameTally {
   double fraction(int n) const { return frames_ ? static_cast<double>(n) / frames_ : 0.0; }
   int frames_ = 0, all_valid_ = 0, markers_valid_ = 0;
   double invalid_since_s_ = -1, longest_invalid_s_ = 0;
+};
+
+/// What a trial keeps of each Observer frame: the trace sample, the tally, the trajectory hash.
+struct FrameLog {
+  TrialTrace trace;
+  FrameTally tally;
+  std::uint64_t hash = 0;  ///< the world's state hash at every frame, mixed
+  /// A frame of `snapshot` that showed `points`; `state_hash` is the world's at that instant.
+  void add(const sim::Scenario& placed, const sim::WorldSnapshot& snapshot,
+           const ObserverPoints& points, std::uint64_t state_hash) {
+    trace.samples.push_back(sample_of(placed, snapshot, points));
+    tally.add(snapshot.time_s, points);
+    hash = mix_hash(hash, state_hash);
+  }
 };
 
 /// The record's fields known at the end (not the outcome): stop reason, times, Observer frame

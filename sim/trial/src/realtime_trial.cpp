@@ -149,14 +149,16 @@ void parse_status_counters(const std::string& log, RobotProcessReport& r) {
 
 class RealtimeTrial {
  public:
-  RealtimeTrial(const sim::Scenario& scenario, const RealtimeOptions& opt)
+  RealtimeTrial(const sim::Scenario& scenario, const RealtimeOptions& opt,
+                SharedRenderContext& context)
       : scenario_(scenario),
         opt_(opt),
-        seed_(trial_seed(opt.trial.base_seed.value_or(scenario.experiment.seed), opt.trial.trial)),
-        placement_(draw_placement(scenario, derive_seed(seed_, kPlacement))),
-        sc_(placed(scenario, placement_, seed_)),
+        placed_(place_trial(scenario, opt.trial.trial, opt.trial.base_seed)),
+        seed_(placed_.seed),
+        placement_(placed_.placement),
+        sc_(placed_.scenario),
         world_(sc_, derive_seed(seed_, kWorld)),
-        renderer_(render_context(), sc_, derive_seed(seed_, kRender)),
+        renderer_(context.get(), sc_, derive_seed(seed_, kRender)),
         detector_(sc_.observer) {
     detector_.set_marker_sizes(marker_size_map(sc_, renderer_.overhead_model()));
     if (opt.robot_command.empty()) throw std::invalid_argument("no robot program given");
@@ -189,13 +191,6 @@ class RealtimeTrial {
   }
 
  private:
-  static sim::Scenario placed(const sim::Scenario& scenario, const Placement& p,
-                              std::uint64_t seed) {
-    sim::Scenario sc = apply_placement(scenario, p);
-    sc.floor = draw_floor(sc, p, derive_seed(seed, kFloor));
-    return sc;
-  }
-
   // The first frames compile shaders (tens to hundreds of ms): done before any robot waits on
   // this process, else its first I2C call would block past the robot's 200 ms watchdog.
   void warm_up() {
@@ -284,18 +279,18 @@ class RealtimeTrial {
   void observer_frame(std::mutex& world_mutex, net::ObserverPublisher& publisher,
                       const net::Clock& wall) {
     sim::WorldSnapshot snap;
+    std::uint64_t state_hash = 0;
     {
       std::lock_guard<std::mutex> lock(world_mutex);
       snap = world_.snapshot();
-      hash_ = mix_hash(hash_, world_.state_hash());
+      state_hash = world_.state_hash();
     }
     const double captured = wall();
     renderer_.render_overhead(snap, frame_);
     last_ = detector_.detect(frame_, ++seq_, snap.time_s);
     have_frame_ = true;
     ObserverPoints pts = last_.points();
-    frames_seen_.add(snap.time_s, pts);
-    out_.trial.trace.samples.push_back(sample_of(sc_, snap, pts));
+    log_.add(sc_, snap, pts, state_hash);
     pts.stamp_s = captured;  // on the publisher's (wall) clock
     if (!observer_silent(snap.time_s)) publisher.publish(pts);
   }
@@ -313,13 +308,7 @@ class RealtimeTrial {
     ++steps_;
     server.release_due_frames();
     const ObserverPoints latest = have_frame_ ? last_.points() : ObserverPoints{};
-    stop_ = check_stop(sc_, snap, have_frame_ ? &latest : nullptr);
-    if (stop_.stop) return true;
-    if (snap.time_s >= sc_.experiment.time_limit_s) {
-      stop_.reason = "time limit";
-      return true;
-    }
-    return false;
+    return trial_over(sc_, snap, have_frame_ ? &latest : nullptr, stop_);
   }
 
   // Paces the world to the wall clock and serves the robots in between steps.
@@ -379,24 +368,25 @@ class RealtimeTrial {
     TrialOutput& out = out_.trial;
     TrialRecord& rec = out.record;
     sim::WorldSnapshot end;
+    std::uint64_t state_hash = 0;
     {
       std::lock_guard<std::mutex> lock(world_mutex);  // the robots are still running
       end = world_.snapshot();
-      hash_ = mix_hash(hash_, world_.state_hash());
+      state_hash = world_.state_hash();
     }
     renderer_.render_overhead(end, frame_);
     last_ = detector_.detect(frame_, ++seq_, end.time_s);
-    out.trace.samples.push_back(sample_of(sc_, end, last_.points()));
-    frames_seen_.add(end.time_s, last_.points());
+    log_.add(sc_, end, last_.points(), state_hash);
     end_s_ = end.time_s;
     fill_record_start(rec, scenario_, sc_, opt_.trial.trial, seed_, placement_);
     rec.outcome = stop_.stop
                       ? Outcome::kSuccess
                       : (died_ || out_.realtime.interrupted ? Outcome::kError : Outcome::kTimeout);
-    fill_record_end(rec, sc_, renderer_.overhead_model(), out.trace, end, placement_.box, stop_,
-                    frames_seen_);
+    fill_record_end(rec, sc_, renderer_.overhead_model(), log_.trace, end, placement_.box, stop_,
+                    log_.tally);
     out.physics_steps = steps_;
-    out.trajectory_hash = hash_;
+    out.trajectory_hash = log_.hash;
+    out.trace = std::move(log_.trace);
   }
 
   void shut_down(robot_link::ProcessGroup& robots, robot_link::RobotLinkServer& server) {
@@ -439,9 +429,10 @@ class RealtimeTrial {
 
   const sim::Scenario& scenario_;
   const RealtimeOptions& opt_;
+  PlacedTrial placed_;
   std::uint64_t seed_;
-  Placement placement_;
-  sim::Scenario sc_;
+  const Placement& placement_;
+  const sim::Scenario& sc_;
   sim::World world_;
   sim::render::SceneRenderer renderer_;
   observer::Detector detector_;
@@ -459,9 +450,8 @@ class RealtimeTrial {
   cv::Mat frame_;
   observer::Detections last_;
   bool have_frame_ = false;
-  FrameTally frames_seen_;
+  FrameLog log_;
   std::uint32_t seq_ = 0;
-  std::uint64_t hash_ = 0;
   StopCheck stop_;
   bool died_ = false;
   RealtimeOutput out_;
@@ -476,8 +466,9 @@ bool RealtimeReport::clean_shutdown() const {
   return true;
 }
 
-RealtimeOutput run_realtime_trial(const sim::Scenario& scenario, const RealtimeOptions& options) {
-  RealtimeTrial t(scenario, options);
+RealtimeOutput run_realtime_trial(const sim::Scenario& scenario, const RealtimeOptions& options,
+                                  SharedRenderContext& context) {
+  RealtimeTrial t(scenario, options, context);
   return t.run();
 }
 

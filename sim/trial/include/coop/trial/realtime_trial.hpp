@@ -89,9 +89,11 @@ struct RealtimeOutput {
   RealtimeReport realtime;
 };
 
-/// Runs one trial with external robot processes. Throws on a setup failure (scenario placement,
-/// socket, a robot that never connects); every robot process is reaped on every way out.
-RealtimeOutput run_realtime_trial(const sim::Scenario& scenario, const RealtimeOptions& options);
+/// Runs one trial with external robot processes, drawing with `context`. Throws on a setup
+/// failure (scenario placement, socket, a robot that never connects); every robot process is
+/// reaped on every way out.
+RealtimeOutput run_realtime_trial(const sim::Scenario& scenario, const RealtimeOptions& options,
+                                  SharedRenderContext& context);
 
 /// The report as one JSON object.
 std::string realtime_report_json(const RealtimeReport& report);

@@ -6,13 +6,17 @@
 
 #include <cstdint>
 #include <functional>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
 
+#include "coop/behaviors/controller.hpp"
 #include "coop/sim/scenario.hpp"
+#include "coop/sim/world.hpp"
 #include "coop/trial/placement.hpp"
 #include "coop/trial/record.hpp"
+#include "coop/trial/shared_render_context.hpp"
 
 namespace coop::trial {
 
@@ -48,7 +52,9 @@ struct LoopTimes {
   double detect_s = 0;           ///< Observer pipeline
   double eye_render_s = 0;       ///< robot eyes
   double control_s = 0;          ///< controller ticks, excluding their eye renders
-  double physics_s = 0;          ///< the rest of the loop: world steps, stop checks, bookkeeping
+  /// The rest, from the first step() until the trial was over: world steps, stop checks,
+  /// bookkeeping (and whatever a caller does between steps).
+  double physics_s = 0;
 };
 
 struct TrialOutput {
@@ -70,9 +76,47 @@ inline std::uint64_t trial_seed(std::uint64_t base, int index) {
 /// The name a scenario's records carry: experiment.name, else the file's stem.
 std::string scenario_label(const sim::Scenario& scenario);
 
-/// Runs one trial. A placement that cannot be drawn throws PlacementError; anything the trial
-/// itself throws propagates (the caller records it as an error).
-TrialOutput run_trial(const sim::Scenario& scenario, const TrialOptions& options);
+/// One trial, stepped by the caller: the constructor places the objects and wires world,
+/// cameras, links and controllers; step() advances one physics tick (with the Observer frame and
+/// the controller tick that fall due on it); finish() takes the final frame and returns record,
+/// trace and media. Stepping it to the end gives the bytes run_trial gives for the same seed.
+/// A placement that cannot be drawn throws PlacementError; anything else a trial throws
+/// propagates (the caller records it as an error).
+class Trial {
+ public:
+  /// `scenario` and `context` must outlive the trial; the context is created only if the trial
+  /// draws (pixel sensing or media).
+  Trial(const sim::Scenario& scenario, const TrialOptions& options, SharedRenderContext& context);
+  ~Trial();
+  Trial(const Trial&) = delete;
+  Trial& operator=(const Trial&) = delete;
+
+  /// One physics step; false once the trial is over (a stop condition held or the time limit
+  /// came), after which it does nothing.
+  bool step();
+  /// Steps until the trial is over.
+  void run();
+  bool over() const;
+  /// Simulated seconds since the start.
+  double time_s() const;
+  /// The world now (ground truth).
+  sim::WorldSnapshot snapshot() const;
+  /// The scenario with this trial's placement applied.
+  const sim::Scenario& placed_scenario() const;
+  /// Robot `index`'s controller (scenario order).
+  const Controller& controller(std::size_t index) const;
+  /// The final frame, metrics, behaviour statistics and media; once (throws std::logic_error
+  /// after). Finishing a trial that is not over ends it early, as a timeout.
+  TrialOutput finish();
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+/// Runs one trial to its end: Trial's constructor, step() until over, finish().
+TrialOutput run_trial(const sim::Scenario& scenario, const TrialOptions& options,
+                      SharedRenderContext& context);
 
 /// Writes record (JSON, one line), trace and transitions as `stem` + ".json", "_trace.csv",
 /// "_transitions.csv"; creates the folder. Returns the paths.
