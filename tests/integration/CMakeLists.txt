@@ -8,6 +8,7 @@ add_dependencies(test_integration coop)
 if(COOP_SANITIZE)
   target_compile_definitions(test_integration PRIVATE COOP_TEST_UNDER_SANITIZERS=1)
 endif()
-coop_add_test(test_trace_bytes SOURCES test_trace_bytes.cpp LIBS coop::trial coop::results coop::scenario)
+coop_add_test(test_trace_bytes SOURCES test_trace_bytes.cpp LIBS coop::trial coop::results coop::scenario
+              REFERENCE_TESTS)
 coop_add_benchmark(bench_trial SOURCES bench_trial.cpp LIBS coop::trial coop::scenario)
 coop_add_benchmark(bench_scaling SOURCES bench_scaling.cpp LIBS coop::trial coop::scenario)

@@ -10,6 +10,7 @@
 #include <sstream>
 
 #include "coop/trial/record.hpp"
+#include "temp_dir.hpp"
 
 namespace {
 
@@ -31,15 +32,9 @@ Result run(const std::string& args, const std::string& env = "") {
   return {WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status), out};
 }
 
-fs::path temp_dir(const std::string& name) {
-  const fs::path d = fs::temp_directory_path() / ("coop_cli_test_" + name);
-  fs::remove_all(d);
-  fs::create_directories(d);
-  return d;
-}
-
 TEST(Cli, BadScenarioExitsNonZeroWithFileAndLine) {
-  const fs::path dir = temp_dir("bad");
+  const coop::test_support::TempDir tmp;
+  const fs::path dir = tmp.path();
   const fs::path bad = dir / "bad.yaml";
   std::ofstream(bad) << "extends: " << fs::absolute("scenarios/arena1.yaml").string()
                      << "\nbox:\n  mass_kg: -3\n";
@@ -91,7 +86,8 @@ TEST(Cli, MissingFileUnknownOptionAndBadSetAreErrors) {
 }
 
 TEST(Cli, RunExitsOneOnATimeout) {
-  const fs::path dir = temp_dir("run_timeout");
+  const coop::test_support::TempDir tmp;
+  const fs::path dir = tmp.path();
   const Result r =
       run("run scenarios/exp_a.yaml --quiet --set experiment.time_limit_s=2 --out " + dir.string());
   EXPECT_EQ(r.exit_code, 1) << r.output;
@@ -112,7 +108,8 @@ std::string slurp(const fs::path& p) {
 // Re-running resumes (finished trials untouched, counted as skipped); a changed scenario is
 // refused and touches nothing; --force keeps the old records; --fresh starts again, saying so.
 TEST(Cli, BatchResumesAndRefusesAChangedScenario) {
-  const fs::path dir = temp_dir("resume");
+  const coop::test_support::TempDir tmp;
+  const fs::path dir = tmp.path();
   const std::string base = "batch scenarios/exp_a.yaml -j 2 --no-progress --timelapse-trials 0 ";
   const std::string limit = "--set experiment.time_limit_s=3 --out " + dir.string();
   const Result first = run(base + "--trials 2 " + limit);
@@ -165,7 +162,8 @@ bool any_process_mentions(const std::string& text) {
 // stop it: workers stopped, finished records whole, the summary lists the missing trials, exit
 // 130. Running the same command again completes the batch.
 TEST(Cli, InterruptedBatchKeepsRecordsAndResumes) {
-  const fs::path dir = temp_dir("interrupt");
+  const coop::test_support::TempDir tmp;
+  const fs::path dir = tmp.path();
   // 60 simulated seconds of A's 130: every trial times out (exit 1 when complete), ~1 s each.
   const std::string args =
       "batch scenarios/exp_a.yaml --trials 6 -j 2 --no-progress --timelapse-trials 0 --set "
@@ -202,7 +200,8 @@ TEST(Cli, InterruptedBatchKeepsRecordsAndResumes) {
 // One batch per grid point (linked keys move together, seeds are points too), sweep.csv with
 // one row per point, one plot per metric, and the report.
 TEST(Cli, SweepRunsTheCrossProduct) {
-  const fs::path dir = temp_dir("sweep");
+  const coop::test_support::TempDir tmp;
+  const fs::path dir = tmp.path();
   const Result r =
       run("sweep scenarios/exp_a.yaml --grid behavior.push_min_s,behavior.push_max_s=4:6,5:8 "
           "--seeds 7,8 --trials 1 -j 2 --no-progress --set experiment.time_limit_s=2 --out " +
@@ -232,7 +231,8 @@ TEST(Cli, SweepRunsTheCrossProduct) {
 
 // --slurm --dry-run prints the array (one task per chunk) and the merge job, and writes nothing.
 TEST(Cli, SlurmDryRunPrintsTheArray) {
-  const fs::path dir = temp_dir("slurm_dry") / "out";
+  const coop::test_support::TempDir tmp;
+  const fs::path dir = tmp.path() / "out";
   const Result r =
       run("batch scenarios/exp_a.yaml --trials 5 --slurm --chunk 2 --partition p1 "
           "--time 0:10:00 --dry-run --out " +
@@ -248,7 +248,8 @@ TEST(Cli, SlurmDryRunPrintsTheArray) {
 // Batch of 3 short trials, one of whose workers aborts: its trial is an error record, the
 // others are kept, and summarize rebuilds the same tables from the per-trial files.
 TEST(Cli, BatchRecordsACrashedWorkerAndSummarizeRoundTrips) {
-  const fs::path dir = temp_dir("batch");
+  const coop::test_support::TempDir tmp;
+  const fs::path dir = tmp.path();
   const Result r =
       run("batch scenarios/exp_a.yaml --trials 3 -j 2 --timelapse-trials 1 --set "
           "experiment.time_limit_s=4 "

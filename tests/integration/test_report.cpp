@@ -13,6 +13,8 @@
 #include <opencv2/core.hpp>
 #include <opencv2/imgcodecs.hpp>
 
+#include "temp_dir.hpp"
+
 namespace {
 
 namespace fs = std::filesystem;
@@ -53,9 +55,8 @@ window.addEventListener('load', () => {
 TEST(Report, OpensInHeadlessChromiumWithEveryImageAndTable) {
   ASSERT_EQ(shell("command -v chromium >/dev/null"), 0)
       << "chromium is missing: tools/install-deps.sh installs it";
-  const fs::path dir = fs::temp_directory_path() / "coop_report_test";
-  fs::remove_all(dir);
-  fs::create_directories(dir);
+  const coop::test_support::TempDir tmp;
+  const fs::path dir = tmp.path();
   const fs::path out = dir / "results";
 #ifdef COOP_TEST_UNDER_SANITIZERS
   const std::string trials = "--trials 1 --set experiment.time_limit_s=20";  // whole ones: minutes

@@ -3,7 +3,10 @@
 // FrameSource detector (`coop run scenarios/exp_a.yaml --trial 1 --set
 // experiment.time_limit_s=12`, and the same for exp_c), with the lab files' wide-angle eye at
 // 5.333 Hz. A change to the lab files or the physics moves them: re-take them from the build
-// before the change, never from the change itself.
+// before the change, never from the change itself. The bytes hold on the reference platform
+// only (Debian 12 x86-64, Box2D 2.4.1): ctest registers that test with the label
+// reference-platform where COOP_REFERENCE_TESTS is ON (README, "Tests"); the
+// same-seed-same-bytes test runs everywhere.
 #include <gtest/gtest.h>
 #include <unistd.h>
 
@@ -16,6 +19,8 @@
 #include "coop/sim/scenario_loader.hpp"
 #include "coop/trial/record.hpp"
 #include "coop/trial/trial.hpp"
+#include "temp_dir.hpp"
+#include "trial_context.hpp"
 
 namespace coop::trial {
 namespace {
@@ -34,20 +39,17 @@ std::uint64_t trace_hash(const char* file, const std::vector<sim::Override>& ext
   overrides.insert(overrides.end(), extra.begin(), extra.end());
   TrialOptions opt;
   opt.trial = 1;
-  const TrialOutput out = run_trial(sim::load_scenario(file, overrides), opt);
-  static int calls = 0;
-  const auto dir = std::filesystem::temp_directory_path() /
-                   ("coop_trace_bytes_" + std::to_string(getpid()) + "_" + std::to_string(++calls));
-  std::filesystem::create_directories(dir);
+  const TrialOutput out = run_trial(sim::load_scenario(file, overrides), opt,
+                                    coop::test_support::trial_render_context());
+  const test_support::TempDir dir;
   const std::string path = (dir / "trace.csv").string();
   write_trace_csv(out.trace, path);
   std::ifstream in(path, std::ios::binary);
   const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  std::filesystem::remove_all(dir);
   return fnv1a(bytes);
 }
 
-TEST(TraceBytes, PixelModeTracesAreMainsBytes) {
+TEST(TraceBytes, ReferencePlatformPixelModeTracesAreMainsBytes) {
   EXPECT_EQ(trace_hash("scenarios/exp_a.yaml"), 0xf5d8bd0238717ecdull);  // patches, arena 1
   EXPECT_EQ(trace_hash("scenarios/exp_c.yaml"), 0x4ab7678695716f67ull);  // cubes, arena 2
 }

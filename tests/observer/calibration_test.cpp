@@ -13,6 +13,7 @@
 #include "camera_fixture.hpp"
 #include "coop/observer/calibration.hpp"
 #include "coop/observer/floor_mapper.hpp"
+#include "temp_dir.hpp"
 
 namespace coop::observer {
 namespace {
@@ -227,8 +228,9 @@ TEST(Calibration, SavesAndLoadsYamlAndJson) {
   cal.rms_px = 0.31;
   cal.views = 12;
   cal.floor_rms_px = 0.05;
+  const coop::test_support::TempDir dir;
   for (const char* ext : {".yaml", ".json"}) {
-    const fs::path path = fs::temp_directory_path() / ("coop_calib_test" + std::string(ext));
+    const fs::path path = dir / ("calibration" + std::string(ext));
     save_calibration(cal, path.string());
     const CameraCalibration back = load_calibration(path.string());
     EXPECT_EQ(back.image_size, cal.image_size);
@@ -240,12 +242,12 @@ TEST(Calibration, SavesAndLoadsYamlAndJson) {
     EXPECT_TRUE(back.has_floor);
     EXPECT_DOUBLE_EQ(back.rms_px, 0.31);
     EXPECT_EQ(back.views, 12);
-    fs::remove(path);
   }
 }
 
 TEST(Calibration, LoadErrorsNameTheFileAndKey) {
-  const fs::path path = fs::temp_directory_path() / "coop_calib_bad.yaml";
+  const coop::test_support::TempDir dir;
+  const fs::path path = dir / "bad.yaml";
   {
     std::ofstream out(path);
     out << "%YAML:1.0\n---\nimage_width: 640\nimage_height: 480\n";
@@ -258,7 +260,6 @@ TEST(Calibration, LoadErrorsNameTheFileAndKey) {
     EXPECT_NE(what.find(path.string()), std::string::npos) << what;
     EXPECT_NE(what.find("camera_matrix"), std::string::npos) << what;
   }
-  fs::remove(path);
   EXPECT_THROW(load_calibration("/nonexistent/calib.yaml"), std::runtime_error);
 }
 

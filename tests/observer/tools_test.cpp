@@ -13,6 +13,7 @@
 #include "coop/observer/calibration.hpp"
 #include "coop/observer/config_io.hpp"
 #include "scene.hpp"
+#include "temp_dir.hpp"
 
 namespace coop::observer {
 namespace {
@@ -37,18 +38,11 @@ std::vector<std::vector<std::string>> read_csv(const fs::path& path) {
   return rows;
 }
 
-struct TempDir {
-  fs::path path;
-  explicit TempDir(const std::string& name) : path(fs::temp_directory_path() / name) {
-    fs::remove_all(path);
-    fs::create_directories(path);
-  }
-  ~TempDir() { fs::remove_all(path); }
-};
+using test_support::TempDir;
 
 TEST(CoopObserve, ImageFolderGivesOneCsvRowPerFrame) {
-  TempDir dir("coop_observe_test");
-  const fs::path frames = dir.path / "frames";
+  TempDir dir;
+  const fs::path frames = dir.path() / "frames";
   fs::create_directories(frames);
   // Three frames: the box moves right; the goal disappears in the last one.
   for (int i = 0; i < 3; ++i) {
@@ -58,7 +52,7 @@ TEST(CoopObserve, ImageFolderGivesOneCsvRowPerFrame) {
     if (i < 2) cv::rectangle(img, cv::Point(500, 50), cv::Point(539, 89), kGreen, cv::FILLED);
     ASSERT_TRUE(cv::imwrite((frames / ("f" + std::to_string(i) + ".png")).string(), img));
   }
-  const fs::path csv = dir.path / "out.csv", overlay = dir.path / "overlay";
+  const fs::path csv = dir.path() / "out.csv", overlay = dir.path() / "overlay";
   ASSERT_EQ(run(std::string(COOP_OBSERVE_BIN) + " --input " + frames.string() + " --csv " +
                 csv.string() + " --fps 5 --overlay-dir " + overlay.string()),
             0);
@@ -78,17 +72,17 @@ TEST(CoopObserve, ImageFolderGivesOneCsvRowPerFrame) {
 }
 
 TEST(CoopObserve, ThresholdsFromAConfigFile) {
-  TempDir dir("coop_observe_cfg");
+  TempDir dir;
   cv::Mat img = blank(320, 240);
   cv::rectangle(img, cv::Point(100, 100), cv::Point(130, 130), kGreen, cv::FILLED);
-  ASSERT_TRUE(cv::imwrite((dir.path / "a.png").string(), img));
+  ASSERT_TRUE(cv::imwrite((dir.path() / "a.png").string(), img));
   sim::ObserverConfig c;
   c.green = sim::HsvRange{100, 120, 120, 255, 70, 255};  // blue-ish: the green goal is not seen
   c.robot_colours = {{4, sim::HsvRange{45, 85, 120, 255, 70, 255}}};  // "robot 4" is green
-  save_observer_config(c, (dir.path / "obs.yaml").string());
-  const fs::path csv = dir.path / "out.csv";
-  ASSERT_EQ(run(std::string(COOP_OBSERVE_BIN) + " --input " + dir.path.string() + " --config " +
-                (dir.path / "obs.yaml").string() + " --csv " + csv.string()),
+  save_observer_config(c, (dir.path() / "obs.yaml").string());
+  const fs::path csv = dir.path() / "out.csv";
+  ASSERT_EQ(run(std::string(COOP_OBSERVE_BIN) + " --input " + dir.path().string() + " --config " +
+                (dir.path() / "obs.yaml").string() + " --csv " + csv.string()),
             0);
   const auto rows = read_csv(csv);
   ASSERT_EQ(rows.size(), 2u);
@@ -102,23 +96,23 @@ TEST(CoopObserve, UnreadableInputsFailWithNonZeroExit) {
   const std::string bin = COOP_OBSERVE_BIN;
   EXPECT_EQ(run(bin + " --input /nonexistent/video.avi"), 1);
   EXPECT_EQ(run(bin + " --input /dev/video99"), 1);
-  TempDir empty("coop_observe_empty");
-  EXPECT_EQ(run(bin + " --input " + empty.path.string()), 1);
-  std::ofstream(empty.path / "broken.png") << "not a png";
-  EXPECT_EQ(run(bin + " --input " + empty.path.string()), 1);
-  EXPECT_EQ(run(bin + " --input " + empty.path.string() + " --config /nonexistent.yaml"), 1);
+  TempDir empty;
+  EXPECT_EQ(run(bin + " --input " + empty.path().string()), 1);
+  std::ofstream(empty.path() / "broken.png") << "not a png";
+  EXPECT_EQ(run(bin + " --input " + empty.path().string()), 1);
+  EXPECT_EQ(run(bin + " --input " + empty.path().string() + " --config /nonexistent.yaml"), 1);
   EXPECT_EQ(run(bin), 2);  // usage
   EXPECT_EQ(run(bin + " --input x --bogus"), 2);
 }
 
 TEST(ConfigFile, RoundTripAndErrorsNameTheKey) {
-  TempDir dir("coop_observer_cfg_io");
+  TempDir dir;
   sim::ObserverConfig c;
   c.red = sim::HsvRange{172, 8, 100, 255, 60, 250};
   c.min_blob_area_px = 55;
   c.robot_colours = {{1, sim::HsvRange{110, 130, 120, 255, 70, 255}},
                      {2, sim::HsvRange{20, 30, 100, 255, 70, 255}}};
-  const std::string path = (dir.path / "c.yaml").string();
+  const std::string path = (dir.path() / "c.yaml").string();
   save_observer_config(c, path);
   const sim::ObserverConfig back = load_observer_config(path);
   EXPECT_EQ(back.red.h_min, 172);
@@ -129,7 +123,7 @@ TEST(ConfigFile, RoundTripAndErrorsNameTheKey) {
   EXPECT_EQ(back.robot_colours[1].first, 2);
   EXPECT_EQ(back.robot_colours[1].second.h_max, 30);
 
-  const std::string bad = (dir.path / "bad.yaml").string();
+  const std::string bad = (dir.path() / "bad.yaml").string();
   std::ofstream(bad) << "%YAML:1.0\n---\ngreen: [1, 2, 3]\n";
   try {
     load_observer_config(bad);
@@ -143,15 +137,15 @@ TEST(ConfigFile, RoundTripAndErrorsNameTheKey) {
 TEST(CoopCalibrate, RealPhotosToACalibrationFile) {
   const fs::path data = "/usr/share/doc/opencv-doc/examples/data";
   if (!fs::exists(data / "left01.jpg")) GTEST_SKIP() << "opencv-doc is not installed";
-  TempDir dir("coop_calibrate_test");
+  TempDir dir;
   for (int i : {1, 2, 3, 4, 5, 6, 7}) {
     const std::string name = "left0" + std::to_string(i) + ".jpg";
-    fs::copy_file(data / name, dir.path / name);
+    fs::copy_file(data / name, dir.path() / name);
   }
-  const fs::path out = dir.path / "cal.json";
-  ASSERT_EQ(run(std::string(COOP_CALIBRATE_BIN) + " --images " + dir.path.string() +
+  const fs::path out = dir.path() / "cal.json";
+  ASSERT_EQ(run(std::string(COOP_CALIBRATE_BIN) + " --images " + dir.path().string() +
                 " --pattern 9x6 --square 0.025 --out " + out.string() + " --floor-image " +
-                (dir.path / "left01.jpg").string() + " --floor-origin 0.5,0.25"),
+                (dir.path() / "left01.jpg").string() + " --floor-origin 0.5,0.25"),
             0);
   const CameraCalibration cal = load_calibration(out.string());
   EXPECT_EQ(cal.views, 7);
@@ -162,18 +156,19 @@ TEST(CoopCalibrate, RealPhotosToACalibrationFile) {
 
 TEST(CoopCalibrate, BadArgumentsAndFolders) {
   const std::string bin = COOP_CALIBRATE_BIN;
-  EXPECT_EQ(run(bin + " --images /nonexistent --pattern 9x6 --square 0.025 --out /tmp/x.yaml"), 1);
-  EXPECT_EQ(run(bin + " --images /tmp --pattern 9by6 --square 0.025 --out /tmp/x.yaml"), 2);
-  EXPECT_EQ(run(bin + " --images /tmp --pattern 9x6 --square -1 --out /tmp/x.yaml"), 2);
-  EXPECT_EQ(
-      run(bin + " --images /tmp --pattern 9x6 --square 0.02 --out /tmp/x.yaml --floor-image a.png"),
-      2);
-  TempDir dir("coop_calibrate_blank");
+  TempDir dir;
+  const std::string images = " --images " + dir.path().string();
+  const std::string out = " --out " + (dir / "x.yaml").string();
+  EXPECT_EQ(run(bin + " --images /nonexistent --pattern 9x6 --square 0.025" + out), 1);
+  EXPECT_EQ(run(bin + images + " --pattern 9by6 --square 0.025" + out), 2);
+  EXPECT_EQ(run(bin + images + " --pattern 9x6 --square -1" + out), 2);
+  EXPECT_EQ(run(bin + images + " --pattern 9x6 --square 0.02" + out + " --floor-image a.png"), 2);
+  EXPECT_FALSE(fs::exists(dir / "x.yaml"));  // nothing written on a usage error
   for (int i = 0; i < 3; ++i)
-    cv::imwrite((dir.path / ("b" + std::to_string(i) + ".png")).string(), blank(320, 240));
-  EXPECT_EQ(run(bin + " --images " + dir.path.string() + " --pattern 9x6 --square 0.025 --out " +
-                (dir.path / "c.yaml").string()),
-            1);  // no board anywhere: fewer than 3 views
+    cv::imwrite((dir.path() / ("b" + std::to_string(i) + ".png")).string(), blank(320, 240));
+  EXPECT_EQ(
+      run(bin + images + " --pattern 9x6 --square 0.025 --out " + (dir.path() / "c.yaml").string()),
+      1);  // no board anywhere: fewer than 3 views
 }
 
 }  // namespace

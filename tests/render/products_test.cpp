@@ -11,14 +11,10 @@
 #include "coop/sim/geometry.hpp"
 #include "coop/sim/render/time_lapse.hpp"
 #include "render_fixture.hpp"
+#include "temp_dir.hpp"
 
 namespace coop::sim::render::test {
 namespace {
-
-std::filesystem::path temp_file(const std::string& name) {
-  return std::filesystem::temp_directory_path() /
-         ("coop_render_" + std::to_string(::getpid()) + "_" + name);
-}
 
 // A trial in which the box slides across the Observer's view (no frame overlaps another),
 // pushed by the two robots behind it.
@@ -49,14 +45,19 @@ TEST(TimeLapse, EveryIntervalLeavesItsBoxInThePicture) {
   const Scenario sc = arena1();
   SceneRenderer r(context(), sc);
   const auto trial = sliding_box(sc, 5);
+  const test_support::TempDir dir;
   for (bool with_background : {true, false}) {
     SCOPED_TRACE(with_background ? "background" : "median");
     TimeLapse lapse;
     if (with_background) lapse.set_background(background_of(r, trial[0]));
     for (const auto& s : trial) lapse.add(r.render_overhead(s));
     const cv::Mat picture = lapse.compose();
-    if (std::getenv("COOP_RENDER_KEEP") != nullptr)
-      cv::imwrite(with_background ? "/tmp/lapse_bg.png" : "/tmp/lapse_median.png", picture);
+    // To look at the pictures: COOP_KEEP_TEST_FILES=1 keeps the folder (its path is printed).
+    if (std::getenv("COOP_KEEP_TEST_FILES") != nullptr) {
+      const auto path = dir / (with_background ? "lapse_bg.png" : "lapse_median.png");
+      cv::imwrite(path.string(), picture);
+      std::printf("kept %s\n", path.string().c_str());
+    }
     // Every frame's markers are in the picture, ghosts reddish, the last one fully red.
     const cv::Mat reddish = hsv_mask(picture, 170, 10, 40, 60);
     const cv::Mat full_red = hsv_mask(picture, 170, 10, 215, 120);  // a ghost is paler
@@ -110,11 +111,11 @@ TEST(TimeLapse, ThinsFramesAndWritesPng) {
   for (int k = 0; k < 9; ++k) lapse.add(cv::Mat(40, 60, CV_8UC3, cv::Scalar::all(10 * k)));
   EXPECT_LE(lapse.frame_count(), 4);
   EXPECT_GE(lapse.frame_count(), 2);
-  const auto path = temp_file("lapse.png");
+  const test_support::TempDir dir;
+  const auto path = dir / "lapse.png";
   lapse.write_png(path.string());
   const cv::Mat back = cv::imread(path.string());
   EXPECT_EQ(back.size(), cv::Size(60, 40));
-  std::filesystem::remove(path);
   EXPECT_THROW(TimeLapse().compose(), std::logic_error);
   EXPECT_THROW(lapse.write_png("/nonexistent-dir/x.png"), std::runtime_error);
 }
@@ -123,7 +124,8 @@ TEST(VideoRecorder, WritesAnMjpgAviThatReadsBack) {
   const Scenario sc = arena1();
   SceneRenderer r(context(), sc);
   const auto trial = sliding_box(sc, 6);
-  const auto path = temp_file("trial.avi");
+  const test_support::TempDir dir;
+  const auto path = dir / "trial.avi";
   {
     VideoRecorder video(path.string(), 10.0, cv::Size(1920, 1080));
     for (const auto& s : trial) video.write(r.render_overhead(s));
@@ -139,7 +141,6 @@ TEST(VideoRecorder, WritesAnMjpgAviThatReadsBack) {
     ++frames;
   }
   EXPECT_EQ(frames, 6);
-  std::filesystem::remove(path);
   EXPECT_THROW(VideoRecorder("/nonexistent-dir/x.avi", 10.0, cv::Size(64, 48)), std::runtime_error);
 }
 

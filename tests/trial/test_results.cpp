@@ -13,6 +13,7 @@
 #include "coop/trial/record.hpp"
 #include "coop/trial/stats.hpp"
 #include "coop/trial/summary.hpp"
+#include "temp_dir.hpp"
 
 namespace coop::trial {
 namespace {
@@ -67,13 +68,6 @@ TrialTrace straight_trace(double x0, double y0, double y1, int n) {
   return t;
 }
 
-std::filesystem::path temp_dir(const std::string& name) {
-  const auto dir = std::filesystem::temp_directory_path() / ("coop_test_results_" + name);
-  std::filesystem::remove_all(dir);
-  std::filesystem::create_directories(dir);
-  return dir;
-}
-
 TEST(Records, JsonRoundTripKeepsEveryField) {
   const TrialRecord r = synthetic("Exp A", 3, 167.14, Outcome::kTimeout);
   const TrialRecord back = record_from_json(record_to_json(r), "test");
@@ -116,7 +110,8 @@ TEST(Records, CsvRowMatchesHeader) {
 }
 
 TEST(Records, TraceRoundTrip) {
-  const auto dir = temp_dir("trace");
+  const test_support::TempDir tmp;
+  const auto dir = tmp.path();
   const TrialTrace t = straight_trace(1.8, 0.4, 2.8, 20);
   const std::string path = (dir / "trace.csv").string();
   write_trace_csv(t, path);
@@ -195,7 +190,8 @@ TEST(Summary, ObserverValidityAndBoxMotionOverEveryTrialThatRan) {
 }
 
 TEST(Summary, RecordsFileRoundTripGivesTheSameSummary) {
-  const auto dir = temp_dir("jsonl");
+  const test_support::TempDir tmp;
+  const auto dir = tmp.path();
   std::vector<TrialRecord> recs;
   for (int i = 0; i < 5; ++i)
     recs.push_back(synthetic("Exp B", i, 100 + 10 * i, Outcome::kSuccess));
@@ -208,7 +204,8 @@ TEST(Summary, RecordsFileRoundTripGivesTheSameSummary) {
 }
 
 TEST(Plots, DrawsEveryPlotAsReadablePng) {
-  const auto dir = temp_dir("plots");
+  const test_support::TempDir tmp;
+  const auto dir = tmp.path();
   std::vector<PlotTrial> trials;
   for (int i = 0; i < 6; ++i) {
     PlotTrial t{synthetic("Exp E", i, 100 + 10 * i, i == 5 ? Outcome::kTimeout : Outcome::kSuccess),
@@ -263,10 +260,8 @@ TEST(Summary, ThesisPathEfficiencyIsJudgedWithinThreeHundredths) {
 }
 
 TEST(Records, AtomicWriteReplacesWholeAndLeavesNoTemporary) {
-  const std::filesystem::path dir =
-      std::filesystem::temp_directory_path() / "coop_results_test_atomic";
-  std::filesystem::remove_all(dir);
-  std::filesystem::create_directories(dir);
+  const test_support::TempDir tmp;
+  const std::filesystem::path dir = tmp.path();
   const std::string path = (dir / "trial_0.json").string();
   write_file_atomic(path, "old\n");
   write_file_atomic(path, "new record\n");

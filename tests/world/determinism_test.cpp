@@ -46,10 +46,12 @@ TEST(Determinism, SameSeedSameHashAfterSixtySeconds) {
   EXPECT_NE(a, run_hash(43, 60.0));
 }
 
-// Golden value for this machine kind (Debian 12 x86-64, libbox2d 2.4.1, -ffp-contract=off).
-// A deliberate change to the physics changes it: run this test, check the physics tests still
-// pass, and paste the new value with the reason in the commit message.
-TEST(Determinism, GoldenHash) {
+// Golden value for the reference platform (Debian 12 x86-64, libbox2d 2.4.1, -ffp-contract=off):
+// another compiler, libm or Box2D build may round differently, so ctest registers it (label
+// reference-platform) only where COOP_REFERENCE_TESTS is ON, by default on that platform only
+// (README, "Tests"). A deliberate change to the physics changes it: run this test, check the
+// physics tests still pass, and paste the new value with the reason in the commit message.
+TEST(Determinism, ReferencePlatformGoldenHash) {
   EXPECT_EQ(run_hash(42, 60.0), 0xa01a43be7e8fd249ull);
 }
 
