@@ -1,9 +1,7 @@
 #include "coop/trial/trial.hpp"
 
 #include <chrono>
-#include <cmath>
 #include <filesystem>
-#include <fstream>
 #include <memory>
 #include <stdexcept>
 
@@ -35,13 +33,6 @@ std::string trial_stem(const std::string& results_dir, const std::string& label,
 
 namespace {
 
-void require_robots(const sim::Scenario& sc) {
-  if (sc.robots.empty()) {
-    throw std::runtime_error(sc.source_file +
-                             ": robots: none given, and every experiment needs at least one robot");
-  }
-}
-
 // The renderer (and so the GL context) only when something is drawn.
 std::unique_ptr<sim::render::SceneRenderer> renderer_if_needed(const sim::Scenario& sc,
                                                                const TrialOptions& opt,
@@ -53,8 +44,10 @@ std::unique_ptr<sim::render::SceneRenderer> renderer_if_needed(const sim::Scenar
   return std::make_unique<sim::render::SceneRenderer>(context.get(), sc, seed);
 }
 
-const sim::Scenario& checked(const sim::Scenario& sc) {
-  require_robots(sc);
+const sim::Scenario& with_robots(const sim::Scenario& sc) {
+  if (sc.robots.empty())
+    throw std::runtime_error(sc.source_file +
+                             ": robots: none given, and every experiment needs at least one robot");
   return sc;
 }
 
@@ -62,7 +55,7 @@ const sim::Scenario& checked(const sim::Scenario& sc) {
 
 struct Trial::Impl {
   Impl(const sim::Scenario& scenario, const TrialOptions& opt, SharedRenderContext& context)
-      : scenario(checked(scenario)),
+      : scenario(with_robots(scenario)),
         options(opt),
         placed(place_trial(scenario, opt.trial, opt.base_seed)),
         sc(placed.scenario),
