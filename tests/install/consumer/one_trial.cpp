@@ -1,12 +1,14 @@
 // One short trial through coop::trial from an installed coop: usage one_trial SCENARIO.yaml.
-// The trial is cut to 2 simulated seconds; it must time out there after exactly
-// 2 s × timing.physics_hz physics steps, having rendered and read Observer frames.
+// The trial is cut to 2 simulated seconds and stepped by hand (Trial: step, finish); it must
+// time out there after exactly 2 s × timing.physics_hz physics steps, having rendered and read
+// Observer frames.
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
 #include <exception>
 
 #include "coop/sim/scenario_loader.hpp"
+#include "coop/trial/shared_render_context.hpp"
 #include "coop/trial/trial.hpp"
 
 int main(int argc, char** argv) {
@@ -18,7 +20,11 @@ int main(int argc, char** argv) {
     const double limit_s = 2.0;
     const coop::sim::Scenario sc =
         coop::sim::load_scenario(argv[1], {{"experiment.time_limit_s", "2.0"}});
-    const coop::trial::TrialOutput out = coop::trial::run_trial(sc, coop::trial::TrialOptions{});
+    coop::trial::SharedRenderContext gl;
+    coop::trial::Trial trial(sc, coop::trial::TrialOptions{}, gl);
+    while (trial.step()) {
+    }
+    const coop::trial::TrialOutput out = trial.finish();
     const auto expected_steps =
         static_cast<std::uint64_t>(std::llround(limit_s * sc.timing.physics_hz));
     std::printf("one_trial: %s after %.2f s, %llu physics steps, %d Observer frames\n",
