@@ -7,7 +7,7 @@ set -euo pipefail
 
 packages=(
   build-essential cmake ninja-build pkg-config git clang-format
-  libbox2d-dev libopencv-dev libeigen3-dev libyaml-cpp-dev libosmesa6-dev
+  libbox2d-dev libopencv-dev libeigen3-dev libyaml-cpp-dev libosmesa6-dev nlohmann-json3-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   clang-14 libfuzzer-14-dev libclang-rt-14-dev
   libssl-dev libsodium-dev

@@ -1,10 +1,11 @@
 # Trial records, summaries and plots (no simulator needed: `coop summarize` and tests use it alone).
 find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs)
+find_package(nlohmann_json 3 REQUIRED)
 add_library(coop_results STATIC src/record.cpp src/stats.cpp src/summary.cpp src/plots.cpp)
 add_library(coop::results ALIAS coop_results)
 target_include_directories(coop_results PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(coop_results PUBLIC coop::sim_headers coop::behaviors ${OpenCV_LIBS}
-                      PRIVATE coop::observer yaml-cpp coop::options)
+                      PRIVATE coop::observer nlohmann_json::nlohmann_json coop::options)
 
 # The closed loop of one trial: placement, stepping, ticking, rendering, Observer, stop conditions.
 add_library(coop_trial STATIC src/placement.cpp src/stop.cpp src/trial.cpp src/trial_metrics.cpp

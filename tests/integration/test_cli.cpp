@@ -152,6 +152,42 @@ TEST(Cli, BatchResumesAndRefusesAChangedScenario) {
   for (const auto& r : recs) EXPECT_DOUBLE_EQ(r.sim_time_s, 4.0) << r.trial;
 }
 
+// Records from before schema_version (version 1) resume; a record of an unknown version stops
+// the batch and summarize with its file and line, and is left as it was.
+TEST(Cli, ResumeReadsOldRecordsAndRefusesAnUnknownSchemaVersion) {
+  const fs::path dir = temp_dir("schema");
+  const std::string cmd =
+      "batch scenarios/exp_a.yaml -j 2 --no-progress --timelapse-trials 0 "
+      "--trials 2 --set experiment.time_limit_s=3 --out " +
+      dir.string();
+  const Result first = run(cmd);
+  EXPECT_EQ(first.exit_code, 1) << "every trial timed out\n" << first.output;
+  const fs::path rec0 = dir / "trials/exp_a/trial_0.json";
+  const fs::path rec1 = dir / "trials/exp_a/trial_1.json";
+  const std::string tag = "{\"schema_version\":1,";
+  std::string old = slurp(rec0);
+  ASSERT_EQ(old.rfind(tag, 0), 0u) << old;
+  old.replace(0, tag.size(), "{");
+  std::ofstream(rec0) << old;
+  const Result resumed = run(cmd);
+  EXPECT_EQ(resumed.exit_code, 1) << resumed.output;
+  EXPECT_NE(resumed.output.find("2 of 2 trials already done (skipped)"), std::string::npos)
+      << resumed.output;
+  EXPECT_EQ(slurp(rec0), old) << "an old record was run again";
+
+  std::string newer = slurp(rec1);
+  newer.replace(0, tag.size(), "{\"schema_version\":99,");
+  std::ofstream(rec1) << newer;
+  const Result refused = run(cmd);
+  EXPECT_EQ(refused.exit_code, 2) << refused.output;
+  EXPECT_NE(refused.output.find("trial_1.json:1"), std::string::npos) << refused.output;
+  EXPECT_NE(refused.output.find("schema_version 99"), std::string::npos) << refused.output;
+  EXPECT_EQ(slurp(rec1), newer);
+  const Result summary = run("summarize " + dir.string());
+  EXPECT_EQ(summary.exit_code, 2) << summary.output;
+  EXPECT_NE(summary.output.find("trial_1.json:1"), std::string::npos) << summary.output;
+}
+
 bool any_process_mentions(const std::string& text) {
   for (const fs::directory_entry& p : fs::directory_iterator("/proc")) {
     std::ifstream in(p.path() / "cmdline");

@@ -5,4 +5,6 @@ if(COOP_ROBOT_ONLY)
 endif()
 add_executable(coop main.cpp options.cpp run.cpp run_external.cpp batch.cpp summarize.cpp
                     campaign.cpp sweep.cpp slurm.cpp report.cpp)
-target_link_libraries(coop PRIVATE coop::trial coop::scenario coop::options coop::tool yaml-cpp)
+find_package(nlohmann_json 3 REQUIRED)
+target_link_libraries(coop PRIVATE coop::trial coop::scenario coop::options coop::tool yaml-cpp
+                                   nlohmann_json::nlohmann_json)

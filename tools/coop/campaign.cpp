@@ -1,11 +1,14 @@
 #include "campaign.hpp"
 
 #include <yaml-cpp/yaml.h>
+#include <nlohmann/json.hpp>
 
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
+
+#include "cli.hpp"
 
 namespace coop::cli {
 
@@ -31,28 +34,31 @@ std::uint64_t fnv1a(std::uint64_t h, const std::string& bytes) {
   return h;
 }
 
-std::vector<std::string> string_list(const YAML::Node& n) {
-  std::vector<std::string> out;
-  if (n && n.IsSequence())
-    for (const YAML::Node& v : n) out.push_back(v.as<std::string>());
-  return out;
+}  // namespace
+
+nlohmann::ordered_json& require(nlohmann::ordered_json& j, const char* key) {
+  if (!j.is_object() || !j.contains(key))
+    throw std::runtime_error(std::string("missing key '") + key + "'");
+  return j[key];
 }
 
+std::string manifest_text(const nlohmann::ordered_json& j) {
+  return j.dump(2, ' ', false, nlohmann::ordered_json::error_handler_t::replace) + '\n';
+}
+
+namespace {
+
 std::string manifest_json(const BatchManifest& m) {
-  std::ostringstream o;
-  o << "{\n  \"version\": " << trial::json_quote(m.version)
-    << ",\n  \"command\": " << trial::json_quote(m.command) << ",\n  \"scenarios\": [";
-  for (std::size_t i = 0; i < m.scenarios.size(); ++i) {
-    const ManifestScenario& s = m.scenarios[i];
-    o << (i ? "," : "") << "\n    {\"label\": " << trial::json_quote(s.label)
-      << ", \"file\": " << trial::json_quote(s.file) << ", \"hash\": " << trial::json_quote(s.hash)
-      << ", \"base_seed\": " << s.base_seed << ", \"trials\": " << s.trials << ", \"overrides\": [";
-    for (std::size_t k = 0; k < s.overrides.size(); ++k)
-      o << (k ? ", " : "") << trial::json_quote(s.overrides[k]);
-    o << "]}";
-  }
-  o << "\n  ]\n}\n";
-  return o.str();
+  nlohmann::ordered_json j = {{"version", m.version}, {"command", m.command}};
+  j["scenarios"] = nlohmann::ordered_json::array();
+  for (const ManifestScenario& s : m.scenarios)
+    j["scenarios"].push_back({{"label", s.label},
+                              {"file", s.file},
+                              {"hash", s.hash},
+                              {"base_seed", s.base_seed},
+                              {"trials", s.trials},
+                              {"overrides", s.overrides}});
+  return manifest_text(j);
 }
 
 }  // namespace
@@ -86,15 +92,16 @@ std::optional<BatchManifest> read_manifest(const std::string& dir) {
   const fs::path p = fs::path(dir) / "batch.json";
   if (!fs::exists(p)) return std::nullopt;
   try {
-    const YAML::Node n = YAML::LoadFile(p.string());
+    std::ifstream in(p);
+    nlohmann::ordered_json n = nlohmann::ordered_json::parse(in);
     BatchManifest m;
-    m.version = n["version"].as<std::string>("");
-    m.command = n["command"].as<std::string>("");
-    for (const YAML::Node& s : n["scenarios"])
+    m.version = n.value("version", "");
+    m.command = n.value("command", "");
+    for (nlohmann::ordered_json& s : require(n, "scenarios"))
       m.scenarios.push_back(
-          ManifestScenario{s["label"].as<std::string>(), s["file"].as<std::string>(""),
-                           s["hash"].as<std::string>(""), s["base_seed"].as<std::uint64_t>(0),
-                           s["trials"].as<int>(0), string_list(s["overrides"])});
+          ManifestScenario{require(s, "label").get<std::string>(), s.value("file", ""),
+                           s.value("hash", ""), s.value("base_seed", std::uint64_t{0}),
+                           s.value("trials", 0), s.value("overrides", std::vector<std::string>{})});
     return m;
   } catch (const std::exception& e) {
     throw std::runtime_error(p.string() + ": bad batch manifest: " + e.what());
@@ -130,6 +137,9 @@ std::map<int, trial::TrialRecord> scan_records(const std::string& dir, const std
     try {
       for (trial::TrialRecord& r : trial::read_records_jsonl(f.path().string()))
         out[r.trial] = std::move(r);
+    } catch (const trial::RecordSchemaError& e) {
+      // Made by another coop: running the trial again would overwrite it.
+      throw InputError(std::string(e.what()) + "; resume refused");
     } catch (const std::exception&) {
       // An unreadable record counts as missing: the trial runs again.
     }

@@ -8,6 +8,8 @@
 #include <string>
 #include <vector>
 
+#include <nlohmann/json.hpp>
+
 #include "coop/trial/record.hpp"
 
 namespace coop::cli {
@@ -38,11 +40,16 @@ struct BatchManifest {
 };
 
 std::optional<BatchManifest> read_manifest(const std::string& dir);
+/// j[key] of a manifest; throws naming the key if j is no object or lacks it.
+nlohmann::ordered_json& require(nlohmann::ordered_json& j, const char* key);
+/// A manifest as written: two-space indent, a newline at the end.
+std::string manifest_text(const nlohmann::ordered_json& j);
 /// Merges `m` into DIR/batch.json (scenarios replaced by label) and writes it atomically; copies
 /// each scenario's files to DIR/scenarios/<label>/.
 void write_manifest(const std::string& dir, const BatchManifest& m);
 
-/// The records under DIR/trials/<label>/, by trial index (unreadable files are skipped).
+/// The records under DIR/trials/<label>/, by trial index (unreadable files are skipped; a record
+/// of a schema version this build does not read throws InputError: resuming would overwrite it).
 std::map<int, trial::TrialRecord> scan_records(const std::string& dir, const std::string& label);
 
 /// The command line as one shell-quoted string.

@@ -28,7 +28,13 @@ std::vector<trial::PlotTrial> read_trials(const fs::path& trials_dir) {
     for (const fs::directory_entry& f : fs::directory_iterator(scen.path())) {
       const std::string name = f.path().filename().string();
       if (f.path().extension() != ".json" || name.rfind("trial_", 0) != 0) continue;
-      for (trial::TrialRecord& r : trial::read_records_jsonl(f.path().string())) {
+      std::vector<trial::TrialRecord> records;
+      try {
+        records = trial::read_records_jsonl(f.path().string());
+      } catch (const std::runtime_error& e) {
+        throw InputError(e.what());
+      }
+      for (trial::TrialRecord& r : records) {
         trial::PlotTrial t{r, {}};
         const fs::path trace = f.path().parent_path() / (f.path().stem().string() + "_trace.csv");
         if (r.outcome != trial::Outcome::kError && fs::exists(trace))

@@ -1,12 +1,11 @@
 // `coop sweep`: the cross product of --grid axes (and --seeds), one resumable batch per point
 // in its own folder; then sweep.csv (one row per point) and one plot per metric against the
 // swept value. `coop summarize SWEEP_DIR` re-makes them (the merge step after Slurm).
-#include <yaml-cpp/yaml.h>
-
 #include <cctype>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <fstream>
 #include <sstream>
 
 #include <opencv2/imgcodecs.hpp>
@@ -80,43 +79,30 @@ std::vector<Point> cross_product(const SweepOptions& o) {
 }
 
 std::string manifest_json(const SweepManifest& m) {
-  std::ostringstream o;
-  o << "{\n  \"version\": " << trial::json_quote(m.version)
-    << ",\n  \"command\": " << trial::json_quote(m.command)
-    << ",\n  \"scenario\": " << trial::json_quote(m.scenario) << ",\n  \"keys\": [";
-  for (std::size_t i = 0; i < m.keys.size(); ++i)
-    o << (i ? ", " : "") << trial::json_quote(m.keys[i]);
-  o << "],\n  \"points\": [";
-  for (std::size_t i = 0; i < m.points.size(); ++i) {
-    const Point& p = m.points[i];
-    o << (i ? "," : "") << "\n    {\"folder\": " << trial::json_quote(p.name)
-      << ", \"label\": " << trial::json_quote(p.label)
-      << ", \"seed\": " << trial::json_quote(p.seed) << ", \"overrides\": [";
-    for (std::size_t k = 0; k < p.overrides.size(); ++k)
-      o << (k ? ", " : "") << trial::json_quote(p.overrides[k]);
-    o << "]}";
-  }
-  o << "\n  ]\n}\n";
-  return o.str();
+  nlohmann::ordered_json j = {
+      {"version", m.version}, {"command", m.command}, {"scenario", m.scenario}, {"keys", m.keys}};
+  j["points"] = nlohmann::ordered_json::array();
+  for (const Point& p : m.points)
+    j["points"].push_back(
+        {{"folder", p.name}, {"label", p.label}, {"seed", p.seed}, {"overrides", p.overrides}});
+  return manifest_text(j);
 }
 
 SweepManifest read_sweep_manifest(const std::string& dir) {
   const fs::path path = fs::path(dir) / "sweep.json";
   try {
-    const YAML::Node n = YAML::LoadFile(path.string());
+    std::ifstream in(path);
+    if (!in) throw std::runtime_error("cannot open");
+    nlohmann::ordered_json n = nlohmann::ordered_json::parse(in);
     SweepManifest m;
-    m.command = n["command"].as<std::string>("");
-    m.version = n["version"].as<std::string>("");
-    m.scenario = n["scenario"].as<std::string>("");
-    for (const YAML::Node& k : n["keys"]) m.keys.push_back(k.as<std::string>());
-    for (const YAML::Node& p : n["points"]) {
-      Point q{p["folder"].as<std::string>(),
-              p["label"].as<std::string>(""),
-              {},
-              p["seed"].as<std::string>("")};
-      for (const YAML::Node& v : p["overrides"]) q.overrides.push_back(v.as<std::string>());
-      m.points.push_back(q);
-    }
+    m.command = n.value("command", "");
+    m.version = n.value("version", "");
+    m.scenario = n.value("scenario", "");
+    m.keys = n.value("keys", std::vector<std::string>{});
+    for (nlohmann::ordered_json& p : require(n, "points"))
+      m.points.push_back(Point{require(p, "folder").get<std::string>(), p.value("label", ""),
+                               p.value("overrides", std::vector<std::string>{}),
+                               p.value("seed", "")});
     return m;
   } catch (const std::exception& e) {
     throw std::runtime_error(path.string() + ": bad sweep manifest: " + e.what());

@@ -2,7 +2,6 @@
 
 #include <fcntl.h>
 #include <unistd.h>
-#include <yaml-cpp/yaml.h>
 
 #include <cerrno>
 #include <cmath>
@@ -10,56 +9,235 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
-#include <sstream>
+#include <limits>
 #include <stdexcept>
+#include <type_traits>
+#include <utility>
+
+#include <nlohmann/json.hpp>
 
 namespace coop::trial {
 namespace {
 
-std::string num(double v) {
-  if (!std::isfinite(v)) return "null";
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.17g", v);
-  return buf;
+// Keys keep the order they were written in, so a record reads top to bottom as the table below.
+using Json = nlohmann::ordered_json;
+
+// What records.jsonl and trial_K.json carry; a record without the key is version 1 (written
+// before the key existed, with the same fields).
+constexpr int kSchemaVersion = 1;
+
+// --- The record table. ---
+
+// Where one field of a TrialRecord goes: its JSON key (inside object or array `group` when that
+// is set; an array element when `key` is null) and its records.csv column ("" = not in the CSV).
+struct Field {
+  const char* group;
+  const char* key;
+  int index;
+  std::string csv;
+  bool required;
+};
+
+constexpr bool kRequired = true;
+
+Field top(const char* key, bool required = false) {
+  return Field{nullptr, key, -1, key, required};
 }
+Field json_only(const char* key) {
+  return Field{nullptr, key, -1, "", false};
+}
+Field member(const char* group, const char* key, std::string csv) {
+  return Field{group, key, -1, std::move(csv), false};
+}
+Field element(const char* group, int index) {
+  return Field{group, nullptr, index, "", false};
+}
+
+const char* state_name(int i) {
+  return coop::to_string(static_cast<BehaviorState>(i));
+}
+
+template <class Metrics, class Visit>
+void metric_fields(Metrics& m, const char* group, const std::string& prefix, Visit& f) {
+  for (auto [key, value] : {std::pair{"completion_time_s", &m.completion_time_s},
+                            std::pair{"path_efficiency", &m.path_efficiency},
+                            std::pair{"angular_displacement_deg", &m.angular_displacement_deg},
+                            std::pair{"cumulative_ad_deg", &m.cumulative_ad_deg},
+                            std::pair{"final_distance_mm", &m.final_distance_mm}})
+    f(member(group, key, prefix + key), *value);
+}
+
+template <class Links, class Visit>
+void link_fields(Links& c, const char* group, Visit& f) {
+  f(member(group, "sent", ""), c.sent);
+  f(member(group, "received", ""), c.received);
+  f(member(group, "dropped", ""), c.dropped);
+  f(member(group, "stale_stops", ""), c.stale_stops);
+}
+
+// Every field of a record, once, in file order: the JSON writer and reader and the records.csv
+// writer all walk this. `Record` is TrialRecord or const TrialRecord.
+template <class Record, class Visit>
+void for_each_field(Record& r, Visit&& f) {
+  f(top("scenario", kRequired), r.scenario);
+  f(json_only("scenario_file"), r.scenario_file);
+  f(top("trial", kRequired), r.trial);
+  f(top("seed", kRequired), r.seed);
+  f(top("outcome", kRequired), r.outcome);
+  f(top("stop_reason"), r.stop_reason);
+  f(top("sim_time_s"), r.sim_time_s);
+  f(top("wall_time_s"), r.wall_time_s);
+  metric_fields(r.observer, "observer", "obs_", f);
+  metric_fields(r.truth, "truth", "gt_", f);
+  for (int i = 0; i < kBehaviorStateCount; ++i)
+    f(member("time_share", state_name(i), std::string("share_") + state_name(i)),
+      r.time_share[static_cast<std::size_t>(i)]);
+  for (int i = 0; i < kBehaviorStateCount; ++i)
+    f(member("transitions_into", state_name(i), std::string("into_") + state_name(i)),
+      r.transitions_into[static_cast<std::size_t>(i)]);
+  f(top("transitions_total"), r.transitions_total);
+  f(top("observer_frames"), r.observer_frames);
+  f(top("observer_valid_fraction"), r.observer_valid_fraction);
+  f(top("markers_valid_fraction"), r.markers_valid_fraction);
+  f(top("longest_markers_invalid_s"), r.longest_markers_invalid_s);
+  f(top("box_moved_m"), r.box_moved_m);
+  f(top("box_turned_deg"), r.box_turned_deg);
+  f(top("placement_attempts"), r.placement_attempts);
+  f(member("start_box", "x", "box_x"), r.start_box.x);
+  f(member("start_box", "y", "box_y"), r.start_box.y);
+  f(member("start_box", "theta", "box_theta"), r.start_box.theta);
+  f(member("start_goal", "x", "goal_x"), r.start_goal.x);
+  f(member("start_goal", "y", "goal_y"), r.start_goal.y);
+  f(member("start_goal", "theta", ""), r.start_goal.theta);
+  for (auto [group, size] :
+       {std::pair{"arena_size", &r.arena_size}, std::pair{"box_size", &r.box_size},
+        std::pair{"goal_size", &r.goal_size}}) {
+    f(element(group, 0), size->x);
+    f(element(group, 1), size->y);
+  }
+  f(top("scenario_hash"), r.scenario_hash);
+  f(top("version"), r.version);
+  // Present only when counted (the reader sets links_counted from the file first).
+  if (r.links_counted) {
+    link_fields(r.observer_link, "observer_link", f);
+    link_fields(r.peer_link, "peer_link", f);
+  }
+}
+
+std::string field_name(const Field& f) {
+  if (!f.group) return f.key;
+  return std::string(f.group) +
+         (f.key ? std::string(".") + f.key : "[" + std::to_string(f.index) + "]");
+}
+
+// --- JSON (nlohmann). NaN and ±infinity are written as null and read back as NaN. ---
+
+Json to_json_value(const std::string& v) {
+  return v;
+}
+Json to_json_value(Outcome v) {
+  return to_string(v);
+}
+template <class Number>
+Json to_json_value(Number v) {
+  return v;  // nlohmann writes a non-finite double as null
+}
+
+struct JsonWriter {
+  Json& j;
+  template <class T>
+  void operator()(const Field& f, const T& value) {
+    Json& parent = f.group ? j[f.group] : j;
+    (f.key ? parent[f.key] : parent[static_cast<std::size_t>(f.index)]) = to_json_value(value);
+  }
+};
+
+[[noreturn]] void wrong_type(const Field& f, const char* expected, const Json& v) {
+  throw std::runtime_error("key '" + field_name(f) + "': expected " + expected + ", found " +
+                           v.dump(-1, ' ', false, Json::error_handler_t::replace));
+}
+
+void from_json_value(const Field& f, const Json& v, std::string& out) {
+  if (!v.is_string()) wrong_type(f, "a string", v);
+  out = v.get<std::string>();
+}
+void from_json_value(const Field& f, const Json& v, Outcome& out) {
+  if (!v.is_string()) wrong_type(f, "an outcome string", v);
+  out = outcome_from_string(v.get<std::string>());
+}
+void from_json_value(const Field& f, const Json& v, double& out) {
+  if (v.is_null()) {
+    out = kNaN;
+  } else if (v.is_number()) {
+    out = v.get<double>();
+  } else {
+    wrong_type(f, "a number or null", v);
+  }
+}
+void from_json_value(const Field& f, const Json& v, int& out) {
+  if (!v.is_number_integer()) wrong_type(f, "an integer", v);
+  const std::int64_t n = v.get<std::int64_t>();
+  if (v.is_number_unsigned() && v.get<std::uint64_t>() > std::numeric_limits<int>::max())
+    wrong_type(f, "an integer in range", v);
+  if (n < std::numeric_limits<int>::min() || n > std::numeric_limits<int>::max())
+    wrong_type(f, "an integer in range", v);
+  out = static_cast<int>(n);
+}
+void from_json_value(const Field& f, const Json& v, std::uint64_t& out) {
+  if (!v.is_number_unsigned()) wrong_type(f, "a non-negative integer", v);
+  out = v.get<std::uint64_t>();
+}
+
+// A key the record lacks: required ones are an error; numbers become NaN (reals) or 0 (counts),
+// text "", as in records written before the field existed.
+template <class T>
+void missing(const Field& f, T& out) {
+  if (f.required) throw std::runtime_error("missing key '" + field_name(f) + "'");
+  if constexpr (std::is_same_v<T, double>)
+    out = kNaN;
+  else
+    out = T{};
+}
+
+struct JsonReader {
+  const Json& j;
+  template <class T>
+  void operator()(const Field& f, T& out) {
+    const Json* parent = &j;
+    if (f.group) {
+      const auto it = j.find(f.group);
+      parent = it == j.end() ? nullptr : &*it;
+    }
+    const Json* v = nullptr;
+    if (parent && f.key && parent->is_object()) {
+      const auto it = parent->find(f.key);
+      if (it != parent->end()) v = &*it;
+    } else if (parent && !f.key && parent->is_array() &&
+               static_cast<std::size_t>(f.index) < parent->size()) {
+      v = &(*parent)[static_cast<std::size_t>(f.index)];
+    } else if (parent && !parent->is_null()) {
+      wrong_type(Field{nullptr, f.group, -1, "", false}, f.key ? "an object" : "an array", *parent);
+    }
+    if (v)
+      from_json_value(f, *v, out);
+    else
+      missing(f, out);
+  }
+};
+
+std::string dump(const Json& j) {
+  // Bytes that are not UTF-8 (a path from a foreign file system) become U+FFFD rather than
+  // costing the record.
+  return j.dump(-1, ' ', false, Json::error_handler_t::replace);
+}
+
+// --- CSV. ---
 
 std::string csv_num(double v) {
   if (!std::isfinite(v)) return "";
   char buf[32];
   std::snprintf(buf, sizeof buf, "%.17g", v);
   return buf;
-}
-
-std::string json_string(const std::string& s) {
-  std::string out = "\"";
-  for (unsigned char c : s) {
-    switch (c) {
-      case '"':
-        out += "\\\"";
-        break;
-      case '\\':
-        out += "\\\\";
-        break;
-      case '\n':
-        out += "\\n";
-        break;
-      case '\r':
-        out += "\\r";
-        break;
-      case '\t':
-        out += "\\t";
-        break;
-      default:
-        if (c < 0x20) {
-          char buf[8];
-          std::snprintf(buf, sizeof buf, "\\u%04x", c);
-          out += buf;
-        } else {
-          out += static_cast<char>(c);
-        }
-    }
-  }
-  return out + "\"";
 }
 
 std::string csv_field(const std::string& s) {
@@ -69,57 +247,27 @@ std::string csv_field(const std::string& s) {
   return out + "\"";
 }
 
-std::string metrics_json(const MetricSet& m) {
-  return "{\"completion_time_s\":" + num(m.completion_time_s) +
-         ",\"path_efficiency\":" + num(m.path_efficiency) +
-         ",\"angular_displacement_deg\":" + num(m.angular_displacement_deg) +
-         ",\"cumulative_ad_deg\":" + num(m.cumulative_ad_deg) +
-         ",\"final_distance_mm\":" + num(m.final_distance_mm) + "}";
+std::string csv_cell(const std::string& v) {
+  return csv_field(v);
+}
+std::string csv_cell(Outcome v) {
+  return to_string(v);
+}
+std::string csv_cell(double v) {
+  return csv_num(v);
+}
+template <class Integer>
+std::string csv_cell(Integer v) {
+  return std::to_string(v);
 }
 
-std::string pose_json(const sim::Pose2& p) {
-  return "{\"x\":" + num(p.x) + ",\"y\":" + num(p.y) + ",\"theta\":" + num(p.theta) + "}";
-}
-
-std::string vec_json(const sim::Vec2& v) {
-  return "[" + num(v.x) + "," + num(v.y) + "]";
-}
-
-sim::Vec2 vec_from(const YAML::Node& n) {
-  if (!n || !n.IsSequence() || n.size() != 2) return sim::Vec2{kNaN, kNaN};
-  auto get = [](const YAML::Node& v) { return v.IsNull() ? kNaN : v.as<double>(); };
-  return sim::Vec2{get(n[0]), get(n[1])};
-}
-
-// yaml-cpp reads JSON (a YAML subset); null → NaN.
-double get_num(const YAML::Node& n, const char* key) {
-  const YAML::Node v = n[key];
-  if (!v || v.IsNull()) return kNaN;
-  return v.as<double>();
-}
-
-MetricSet metrics_from(const YAML::Node& n) {
-  MetricSet m;
-  if (!n || !n.IsMap()) return m;
-  m.completion_time_s = get_num(n, "completion_time_s");
-  m.path_efficiency = get_num(n, "path_efficiency");
-  m.angular_displacement_deg = get_num(n, "angular_displacement_deg");
-  m.cumulative_ad_deg = get_num(n, "cumulative_ad_deg");
-  m.final_distance_mm = get_num(n, "final_distance_mm");
-  return m;
-}
-
-sim::Pose2 pose_from(const YAML::Node& n) {
-  sim::Pose2 p;
-  if (!n || !n.IsMap()) return p;
-  p.x = get_num(n, "x");
-  p.y = get_num(n, "y");
-  p.theta = get_num(n, "theta");
-  return p;
-}
-
-const char* state_name(int i) {
-  return coop::to_string(static_cast<BehaviorState>(i));
+// Writes `text` to `path`; throws naming the path if any byte did not reach the file.
+void write_text(const std::string& path, const std::string& text) {
+  std::ofstream out(path, std::ios::binary);
+  if (!out) throw std::runtime_error(path + ": cannot write: " + std::strerror(errno));
+  out << text;
+  out.close();
+  if (!out) throw std::runtime_error(path + ": write failed: " + std::strerror(errno));
 }
 
 std::vector<std::string> split_csv_line(const std::string& line) {
@@ -137,8 +285,67 @@ std::vector<std::string> split_csv_line(const std::string& line) {
   return out;
 }
 
-double parse_cell(const std::string& s) {
-  return s.empty() ? kNaN : std::stod(s);
+double parse_real(const std::string& s) {
+  if (s.empty()) return kNaN;
+  char* end = nullptr;
+  errno = 0;
+  const double v = std::strtod(s.c_str(), &end);
+  if (end != s.c_str() + s.size() || errno == ERANGE)
+    throw std::runtime_error("'" + s + "' is not a number");
+  return v;
+}
+
+// --- The trace table: one row per Observer frame. ---
+
+// A trace column: `name`, or "robot<robot>_<name>" for a robot's pose.
+struct Column {
+  const char* name;
+  int robot;
+};
+
+std::string column_name(const Column& c) {
+  return c.robot < 0 ? c.name : "robot" + std::to_string(c.robot) + "_" + c.name;
+}
+
+template <class Point, class Visit>
+void point_columns(Point& p, const char* x, const char* y, const char* valid, Visit& f) {
+  f(Column{x, -1}, p.x_px);
+  f(Column{y, -1}, p.y_px);
+  f(Column{valid, -1}, p.valid);
+}
+
+// Every column of a trace row, in file order; `Sample` is TraceSample or const TraceSample and
+// holds exactly `robots` poses.
+template <class Sample, class Visit>
+void for_each_column(Sample& s, Visit&& f) {
+  f(Column{"time_s", -1}, s.time_s);
+  point_columns(s.marker_a, "obs_a_x", "obs_a_y", "obs_a_valid", f);
+  point_columns(s.marker_b, "obs_b_x", "obs_b_y", "obs_b_valid", f);
+  point_columns(s.goal, "obs_goal_x", "obs_goal_y", "obs_goal_valid", f);
+  f(Column{"box_x", -1}, s.box.x);
+  f(Column{"box_y", -1}, s.box.y);
+  f(Column{"box_theta", -1}, s.box.theta);
+  f(Column{"marker0_x", -1}, s.markers[0].x);
+  f(Column{"marker0_y", -1}, s.markers[0].y);
+  f(Column{"marker1_x", -1}, s.markers[1].x);
+  f(Column{"marker1_y", -1}, s.markers[1].y);
+  f(Column{"goal_x", -1}, s.goal_truth.x);
+  f(Column{"goal_y", -1}, s.goal_truth.y);
+  for (std::size_t i = 0; i < s.robots.size(); ++i) {
+    const int id = static_cast<int>(i);
+    f(Column{"x", id}, s.robots[i].x);
+    f(Column{"y", id}, s.robots[i].y);
+    f(Column{"theta", id}, s.robots[i].theta);
+  }
+}
+
+std::string trace_header(std::size_t robots) {
+  TraceSample s;
+  s.robots.resize(robots);
+  std::string h;
+  for_each_column(
+      s, [&](const Column& c, const auto&) { h += (h.empty() ? "" : ",") + column_name(c); });
+  return h;
 }
 
 }  // namespace
@@ -156,107 +363,35 @@ const char* to_string(Outcome outcome) {
 }
 
 Outcome outcome_from_string(const std::string& text) {
-  if (text == "success") return Outcome::kSuccess;
-  if (text == "timeout") return Outcome::kTimeout;
-  return Outcome::kError;
+  for (Outcome o : {Outcome::kSuccess, Outcome::kTimeout, Outcome::kError})
+    if (text == to_string(o)) return o;
+  throw std::invalid_argument("unknown outcome '" + text + "' (success, timeout or error)");
 }
-
-namespace {
-
-std::string link_json(const LinkCounts& c) {
-  std::ostringstream o;
-  o << "{\"sent\":" << c.sent << ",\"received\":" << c.received << ",\"dropped\":" << c.dropped
-    << ",\"stale_stops\":" << c.stale_stops << '}';
-  return o.str();
-}
-
-LinkCounts link_from(const YAML::Node& n) {
-  LinkCounts c;
-  if (!n) return c;
-  c.sent = n["sent"].as<std::uint64_t>(0);
-  c.received = n["received"].as<std::uint64_t>(0);
-  c.dropped = n["dropped"].as<std::uint64_t>(0);
-  c.stale_stops = n["stale_stops"].as<std::uint64_t>(0);
-  return c;
-}
-
-}  // namespace
 
 std::string record_to_json(const TrialRecord& r) {
-  std::ostringstream o;
-  o << "{\"scenario\":" << json_string(r.scenario)
-    << ",\"scenario_file\":" << json_string(r.scenario_file) << ",\"trial\":" << r.trial
-    << ",\"seed\":" << r.seed << ",\"outcome\":" << json_string(to_string(r.outcome))
-    << ",\"stop_reason\":" << json_string(r.stop_reason) << ",\"sim_time_s\":" << num(r.sim_time_s)
-    << ",\"wall_time_s\":" << num(r.wall_time_s) << ",\"observer\":" << metrics_json(r.observer)
-    << ",\"truth\":" << metrics_json(r.truth) << ",\"time_share\":{";
-  for (int i = 0; i < kBehaviorStateCount; ++i)
-    o << (i ? "," : "") << json_string(state_name(i)) << ':'
-      << num(r.time_share[static_cast<std::size_t>(i)]);
-  o << "},\"transitions_into\":{";
-  for (int i = 0; i < kBehaviorStateCount; ++i)
-    o << (i ? "," : "") << json_string(state_name(i)) << ':'
-      << r.transitions_into[static_cast<std::size_t>(i)];
-  o << "},\"transitions_total\":" << r.transitions_total
-    << ",\"observer_frames\":" << r.observer_frames
-    << ",\"observer_valid_fraction\":" << num(r.observer_valid_fraction)
-    << ",\"markers_valid_fraction\":" << num(r.markers_valid_fraction)
-    << ",\"longest_markers_invalid_s\":" << num(r.longest_markers_invalid_s)
-    << ",\"box_moved_m\":" << num(r.box_moved_m) << ",\"box_turned_deg\":" << num(r.box_turned_deg)
-    << ",\"placement_attempts\":" << r.placement_attempts
-    << ",\"start_box\":" << pose_json(r.start_box) << ",\"start_goal\":" << pose_json(r.start_goal)
-    << ",\"arena_size\":" << vec_json(r.arena_size) << ",\"box_size\":" << vec_json(r.box_size)
-    << ",\"goal_size\":" << vec_json(r.goal_size)
-    << ",\"scenario_hash\":" << json_string(r.scenario_hash)
-    << ",\"version\":" << json_string(r.version);
-  if (r.links_counted) {
-    o << ",\"observer_link\":" << link_json(r.observer_link)
-      << ",\"peer_link\":" << link_json(r.peer_link);
-  }
-  o << '}';
-  return o.str();
+  Json j;
+  j["schema_version"] = kSchemaVersion;
+  for_each_field(r, JsonWriter{j});
+  return dump(j);
 }
 
 TrialRecord record_from_json(const std::string& line, const std::string& where) {
+  Json j;
+  try {
+    j = Json::parse(line);
+  } catch (const Json::parse_error& e) {
+    throw std::runtime_error(where + ": bad trial record: " + e.what());
+  }
+  if (!j.is_object()) throw std::runtime_error(where + ": bad trial record: not a JSON object");
+  const auto version = j.find("schema_version");
+  if (version != j.end() && !(version->is_number_integer() && *version == kSchemaVersion))
+    throw RecordSchemaError(where + ": trial record has schema_version " + dump(*version) +
+                            "; this build reads version " + std::to_string(kSchemaVersion) +
+                            " (records from another coop version?)");
   TrialRecord r;
   try {
-    const YAML::Node n = YAML::Load(line);
-    if (!n.IsMap()) throw std::runtime_error("not a JSON object");
-    r.scenario = n["scenario"].as<std::string>();
-    r.scenario_file = n["scenario_file"].as<std::string>("");
-    r.trial = n["trial"].as<int>();
-    r.seed = n["seed"].as<std::uint64_t>();
-    r.outcome = outcome_from_string(n["outcome"].as<std::string>());
-    r.stop_reason = n["stop_reason"].as<std::string>("");
-    r.sim_time_s = get_num(n, "sim_time_s");
-    r.wall_time_s = get_num(n, "wall_time_s");
-    r.observer = metrics_from(n["observer"]);
-    r.truth = metrics_from(n["truth"]);
-    for (int i = 0; i < kBehaviorStateCount; ++i) {
-      const auto k = static_cast<std::size_t>(i);
-      if (n["time_share"] && n["time_share"][state_name(i)])
-        r.time_share[k] = get_num(n["time_share"], state_name(i));
-      if (n["transitions_into"] && n["transitions_into"][state_name(i)])
-        r.transitions_into[k] = n["transitions_into"][state_name(i)].as<int>();
-    }
-    r.transitions_total = n["transitions_total"].as<int>(0);
-    r.observer_frames = n["observer_frames"].as<int>(0);
-    r.observer_valid_fraction = get_num(n, "observer_valid_fraction");
-    r.markers_valid_fraction = get_num(n, "markers_valid_fraction");
-    r.longest_markers_invalid_s = get_num(n, "longest_markers_invalid_s");
-    r.box_moved_m = get_num(n, "box_moved_m");
-    r.box_turned_deg = get_num(n, "box_turned_deg");
-    r.placement_attempts = n["placement_attempts"].as<int>(0);
-    r.start_box = pose_from(n["start_box"]);
-    r.start_goal = pose_from(n["start_goal"]);
-    r.arena_size = vec_from(n["arena_size"]);
-    r.box_size = vec_from(n["box_size"]);
-    r.goal_size = vec_from(n["goal_size"]);
-    r.scenario_hash = n["scenario_hash"].as<std::string>("");
-    r.version = n["version"].as<std::string>("");
-    r.links_counted = static_cast<bool>(n["observer_link"]);
-    r.observer_link = link_from(n["observer_link"]);
-    r.peer_link = link_from(n["peer_link"]);
+    r.links_counted = j.contains("observer_link");
+    for_each_field(r, JsonReader{j});
   } catch (const std::exception& e) {
     throw std::runtime_error(where + ": bad trial record: " + e.what());
   }
@@ -274,68 +409,55 @@ std::vector<TrialRecord> read_records_jsonl(const std::string& path) {
     if (line.find_first_not_of(" \t\r") == std::string::npos) continue;
     out.push_back(record_from_json(line, path + ":" + std::to_string(line_no)));
   }
+  if (in.bad()) throw std::runtime_error(path + ": read failed");
   return out;
 }
 
 std::string records_csv_header() {
-  std::string h = "scenario,trial,seed,outcome,stop_reason,sim_time_s,wall_time_s";
-  for (const char* src : {"obs", "gt"})
-    for (const char* m : {"completion_time_s", "path_efficiency", "angular_displacement_deg",
-                          "cumulative_ad_deg", "final_distance_mm"})
-      h += std::string(",") + src + "_" + m;
-  for (int i = 0; i < kBehaviorStateCount; ++i) h += std::string(",share_") + state_name(i);
-  for (int i = 0; i < kBehaviorStateCount; ++i) h += std::string(",into_") + state_name(i);
-  return h +
-         ",transitions_total,observer_frames,observer_valid_fraction,markers_valid_fraction,"
-         "longest_markers_invalid_s,box_moved_m,box_turned_deg,placement_attempts,box_x,box_y,"
-         "box_theta,goal_x,goal_y,scenario_hash,version";
+  const TrialRecord blank;
+  std::string h;
+  for_each_field(blank, [&](const Field& f, const auto&) {
+    if (!f.csv.empty()) h += (h.empty() ? "" : ",") + f.csv;
+  });
+  return h;
 }
 
 std::string record_to_csv(const TrialRecord& r) {
-  std::ostringstream o;
-  o << csv_field(r.scenario) << ',' << r.trial << ',' << r.seed << ',' << to_string(r.outcome)
-    << ',' << csv_field(r.stop_reason) << ',' << csv_num(r.sim_time_s) << ','
-    << csv_num(r.wall_time_s);
-  for (const MetricSet* m : {&r.observer, &r.truth})
-    o << ',' << csv_num(m->completion_time_s) << ',' << csv_num(m->path_efficiency) << ','
-      << csv_num(m->angular_displacement_deg) << ',' << csv_num(m->cumulative_ad_deg) << ','
-      << csv_num(m->final_distance_mm);
-  for (double s : r.time_share) o << ',' << csv_num(s);
-  for (int c : r.transitions_into) o << ',' << c;
-  o << ',' << r.transitions_total << ',' << r.observer_frames << ','
-    << csv_num(r.observer_valid_fraction) << ',' << csv_num(r.markers_valid_fraction) << ','
-    << csv_num(r.longest_markers_invalid_s) << ',' << csv_num(r.box_moved_m) << ','
-    << csv_num(r.box_turned_deg) << ',' << r.placement_attempts << ',' << csv_num(r.start_box.x)
-    << ',' << csv_num(r.start_box.y) << ',' << csv_num(r.start_box.theta) << ','
-    << csv_num(r.start_goal.x) << ',' << csv_num(r.start_goal.y) << ','
-    << csv_field(r.scenario_hash) << ',' << csv_field(r.version);
-  return o.str();
+  std::string row;
+  bool first = true;
+  for_each_field(r, [&](const Field& f, const auto& value) {
+    if (f.csv.empty()) return;
+    if (!first) row += ',';
+    row += csv_cell(value);
+    first = false;
+  });
+  return row;
 }
 
 void write_trace_csv(const TrialTrace& trace, const std::string& path) {
-  std::ofstream out(path);
-  if (!out) throw std::runtime_error(path + ": cannot write");
   const std::size_t n_robots = trace.samples.empty() ? 0 : trace.samples.front().robots.size();
-  out << "time_s,obs_a_x,obs_a_y,obs_a_valid,obs_b_x,obs_b_y,obs_b_valid,obs_goal_x,obs_goal_y,obs_"
-         "goal_valid,"
-         "box_x,box_y,box_theta,marker0_x,marker0_y,marker1_x,marker1_y,goal_x,goal_y";
-  for (std::size_t i = 0; i < n_robots; ++i)
-    out << ",robot" << i << "_x,robot" << i << "_y,robot" << i << "_theta";
-  out << '\n';
+  std::string text = trace_header(n_robots) + '\n';
+  TraceSample padded;
   for (const TraceSample& s : trace.samples) {
-    out << csv_num(s.time_s);
-    for (const PixelPoint* p : {&s.marker_a, &s.marker_b, &s.goal})
-      out << ',' << csv_num(p->x_px) << ',' << csv_num(p->y_px) << ',' << (p->valid ? 1 : 0);
-    out << ',' << csv_num(s.box.x) << ',' << csv_num(s.box.y) << ',' << csv_num(s.box.theta);
-    for (const sim::Vec2& m : s.markers) out << ',' << csv_num(m.x) << ',' << csv_num(m.y);
-    out << ',' << csv_num(s.goal_truth.x) << ',' << csv_num(s.goal_truth.y);
-    for (std::size_t i = 0; i < n_robots; ++i) {
-      const sim::Pose2 p = i < s.robots.size() ? s.robots[i] : sim::Pose2{kNaN, kNaN, kNaN};
-      out << ',' << csv_num(p.x) << ',' << csv_num(p.y) << ',' << csv_num(p.theta);
+    // Every row has the first sample's robots; one that lacks some gets NaN (empty cells).
+    const TraceSample* row = &s;
+    if (s.robots.size() != n_robots) {
+      padded = s;
+      padded.robots.resize(n_robots, sim::Pose2{kNaN, kNaN, kNaN});
+      row = &padded;
     }
-    out << '\n';
+    bool first = true;
+    for_each_column(*row, [&](const Column&, const auto& value) {
+      if (!first) text += ',';
+      first = false;
+      if constexpr (std::is_same_v<std::decay_t<decltype(value)>, bool>)
+        text += value ? '1' : '0';
+      else
+        text += csv_num(value);
+    });
+    text += '\n';
   }
-  if (!out) throw std::runtime_error(path + ": write failed");
+  write_text(path, text);
 }
 
 TrialTrace read_trace_csv(const std::string& path) {
@@ -343,55 +465,57 @@ TrialTrace read_trace_csv(const std::string& path) {
   if (!in) throw std::runtime_error(path + ": cannot open");
   std::string line;
   if (!std::getline(in, line)) throw std::runtime_error(path + ": empty trace file");
-  const std::size_t columns = split_csv_line(line).size();
-  if (columns < 19 || (columns - 19) % 3 != 0)
-    throw std::runtime_error(path + ": not a trace file (header)");
-  const std::size_t n_robots = (columns - 19) / 3;
+  const std::vector<std::string> header = split_csv_line(line);
+  const std::size_t fixed = split_csv_line(trace_header(0)).size();
+  if (header.size() < fixed || (header.size() - fixed) % 3 != 0)
+    throw std::runtime_error(path + ":1: not a trace file: " + std::to_string(header.size()) +
+                             " columns");
+  const std::size_t n_robots = (header.size() - fixed) / 3;
+  const std::vector<std::string> expected = split_csv_line(trace_header(n_robots));
+  for (std::size_t k = 0; k < expected.size(); ++k)
+    if (header[k] != expected[k])
+      throw std::runtime_error(path + ":1: not a trace file: column " + std::to_string(k + 1) +
+                               " is '" + header[k] + "', expected '" + expected[k] + "'");
   TrialTrace trace;
   int line_no = 1;
   while (std::getline(in, line)) {
     ++line_no;
     if (line.empty()) continue;
-    const std::vector<std::string> c = split_csv_line(line);
-    if (c.size() != columns)
-      throw std::runtime_error(path + ":" + std::to_string(line_no) + ": wrong column count");
-    try {
-      TraceSample s;
-      s.time_s = parse_cell(c[0]);
-      PixelPoint* pts[3] = {&s.marker_a, &s.marker_b, &s.goal};
-      for (int k = 0; k < 3; ++k) {
-        pts[k]->x_px = parse_cell(c[1 + 3 * k]);
-        pts[k]->y_px = parse_cell(c[2 + 3 * k]);
-        pts[k]->valid = c[3 + 3 * k] == "1";
+    const std::vector<std::string> cells = split_csv_line(line);
+    const std::string where = path + ":" + std::to_string(line_no);
+    if (cells.size() != header.size())
+      throw std::runtime_error(where + ": " + std::to_string(cells.size()) + " columns, expected " +
+                               std::to_string(header.size()));
+    TraceSample s;
+    s.robots.resize(n_robots);
+    std::size_t k = 0;
+    for_each_column(s, [&](const Column& c, auto& value) {
+      const std::string& cell = cells[k++];
+      try {
+        if constexpr (std::is_same_v<std::decay_t<decltype(value)>, bool>) {
+          if (cell != "0" && cell != "1") throw std::runtime_error("'" + cell + "' is not 0 or 1");
+          value = cell == "1";
+        } else {
+          value = parse_real(cell);
+        }
+      } catch (const std::exception& e) {
+        throw std::runtime_error(where + ": column '" + column_name(c) + "': " + e.what());
       }
-      s.box = sim::Pose2{parse_cell(c[10]), parse_cell(c[11]), parse_cell(c[12])};
-      s.markers[0] = sim::Vec2{parse_cell(c[13]), parse_cell(c[14])};
-      s.markers[1] = sim::Vec2{parse_cell(c[15]), parse_cell(c[16])};
-      s.goal_truth = sim::Vec2{parse_cell(c[17]), parse_cell(c[18])};
-      for (std::size_t i = 0; i < n_robots; ++i)
-        s.robots.push_back(sim::Pose2{parse_cell(c[19 + 3 * i]), parse_cell(c[20 + 3 * i]),
-                                      parse_cell(c[21 + 3 * i])});
-      trace.samples.push_back(std::move(s));
-    } catch (const std::exception& e) {
-      throw std::runtime_error(path + ":" + std::to_string(line_no) + ": bad number: " + e.what());
-    }
+    });
+    trace.samples.push_back(std::move(s));
   }
+  if (in.bad()) throw std::runtime_error(path + ": read failed");
   return trace;
 }
 
 void write_transitions_csv(const std::vector<RobotTransition>& transitions,
                            const std::string& path) {
-  std::ofstream out(path);
-  if (!out) throw std::runtime_error(path + ": cannot write");
-  out << "robot,time_s,from,to,stimulus\n";
+  std::string text = "robot,time_s,from,to,stimulus\n";
   for (const RobotTransition& t : transitions)
-    out << t.robot_id << ',' << csv_num(t.transition.time_s) << ','
-        << coop::to_string(t.transition.from) << ',' << coop::to_string(t.transition.to) << ','
-        << csv_field(t.transition.stimulus) << '\n';
-}
-
-std::string json_quote(const std::string& text) {
-  return json_string(text);
+    text += std::to_string(t.robot_id) + ',' + csv_num(t.transition.time_s) + ',' +
+            coop::to_string(t.transition.from) + ',' + coop::to_string(t.transition.to) + ',' +
+            csv_field(t.transition.stimulus) + '\n';
+  write_text(path, text);
 }
 
 void fsync_file(const std::string& path) {

@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <iosfwd>
 #include <limits>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -29,7 +30,7 @@ struct MetricSet {
 
 enum class Outcome { kSuccess, kTimeout, kError };
 const char* to_string(Outcome outcome);
-/// "success" / "timeout" / "error"; anything else → kError.
+/// "success" / "timeout" / "error"; throws std::invalid_argument naming anything else.
 Outcome outcome_from_string(const std::string& text);
 
 struct TrialRecord {
@@ -90,11 +91,24 @@ struct RobotTransition {
   Transition transition;
 };
 
-// --- Files. Numbers are written with round-trip precision; NaN is JSON null / empty CSV. ---
+// --- Files (docs/experiments.md, "The results folder"). One table in record.cpp lists every
+// field once and drives the JSON writer and reader and the records.csv writer; another lists
+// the trace columns for the trace writer and reader. JSON numbers are the shortest text that
+// reads back bit for bit, and NaN or ±infinity is written as null and read back as NaN; CSV
+// numbers are %.17g, and NaN is an empty cell. Writers throw std::runtime_error naming the
+// path when a byte did not reach the file.
 
-/// One record as one line of JSON (no trailing newline).
+/// A record whose schema_version this build does not read (a record without the key is version
+/// 1). Kept apart from other bad records: a resumed batch must refuse it, not run the trial again.
+struct RecordSchemaError : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+/// One record as one line of JSON (no trailing newline), with "schema_version" first.
 std::string record_to_json(const TrialRecord& record);
-/// Parses a line written by record_to_json; throws std::runtime_error naming `where` on error.
+/// Parses a line written by record_to_json; throws std::runtime_error naming `where` (file and
+/// line) and the key on error, RecordSchemaError for an unknown schema_version. A key the line
+/// lacks reads as NaN (reals), 0 (counts) or "" (text), except scenario, trial, seed and outcome.
 TrialRecord record_from_json(const std::string& line, const std::string& where);
 /// Reads every record of a JSON-lines file (blank lines skipped).
 std::vector<TrialRecord> read_records_jsonl(const std::string& path);
@@ -103,17 +117,16 @@ std::string records_csv_header();
 std::string record_to_csv(const TrialRecord& record);
 
 void write_trace_csv(const TrialTrace& trace, const std::string& path);
-/// Reads a trace file written by write_trace_csv; throws std::runtime_error on a bad file.
+/// Reads a trace file written by write_trace_csv; throws std::runtime_error naming the file, line
+/// and column of a bad header or cell.
 TrialTrace read_trace_csv(const std::string& path);
 
 void write_transitions_csv(const std::vector<RobotTransition>& transitions,
                            const std::string& path);
 
-/// `text` as a JSON string literal, quotes included.
-std::string json_quote(const std::string& text);
-
 /// Writes `text` to `path` so that a crash or kill at any moment leaves the old file or the whole
-/// new one: a temporary file beside it (named by the process id), fsync, rename, fsync of the folder. Throws on failure.
+/// new one: a temporary file beside it (named by the process id), fsync, rename, fsync of the
+/// folder. Throws on failure.
 void write_file_atomic(const std::string& path, const std::string& text);
 
 /// Flushes a written file to disk (so a record made durable after it never points at a lost one).
