@@ -36,7 +36,7 @@ std::uint64_t fnv1a(std::uint64_t h, const std::string& bytes) {
 
 }  // namespace
 
-nlohmann::ordered_json& require(nlohmann::ordered_json& j, const char* key) {
+nlohmann::ordered_json& manifest_key(nlohmann::ordered_json& j, const char* key) {
   if (!j.is_object() || !j.contains(key))
     throw std::runtime_error(std::string("missing key '") + key + "'");
   return j[key];
@@ -97,9 +97,9 @@ std::optional<BatchManifest> read_manifest(const std::string& dir) {
     BatchManifest m;
     m.version = n.value("version", "");
     m.command = n.value("command", "");
-    for (nlohmann::ordered_json& s : require(n, "scenarios"))
+    for (nlohmann::ordered_json& s : manifest_key(n, "scenarios"))
       m.scenarios.push_back(
-          ManifestScenario{require(s, "label").get<std::string>(), s.value("file", ""),
+          ManifestScenario{manifest_key(s, "label").get<std::string>(), s.value("file", ""),
                            s.value("hash", ""), s.value("base_seed", std::uint64_t{0}),
                            s.value("trials", 0), s.value("overrides", std::vector<std::string>{})});
     return m;

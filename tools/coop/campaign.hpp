@@ -41,7 +41,7 @@ struct BatchManifest {
 
 std::optional<BatchManifest> read_manifest(const std::string& dir);
 /// j[key] of a manifest; throws naming the key if j is no object or lacks it.
-nlohmann::ordered_json& require(nlohmann::ordered_json& j, const char* key);
+nlohmann::ordered_json& manifest_key(nlohmann::ordered_json& j, const char* key);
 /// A manifest as written: two-space indent, a newline at the end.
 std::string manifest_text(const nlohmann::ordered_json& j);
 /// Merges `m` into DIR/batch.json (scenarios replaced by label) and writes it atomically; copies

@@ -99,8 +99,8 @@ SweepManifest read_sweep_manifest(const std::string& dir) {
     m.version = n.value("version", "");
     m.scenario = n.value("scenario", "");
     m.keys = n.value("keys", std::vector<std::string>{});
-    for (nlohmann::ordered_json& p : require(n, "points"))
-      m.points.push_back(Point{require(p, "folder").get<std::string>(), p.value("label", ""),
+    for (nlohmann::ordered_json& p : manifest_key(n, "points"))
+      m.points.push_back(Point{manifest_key(p, "folder").get<std::string>(), p.value("label", ""),
                                p.value("overrides", std::vector<std::string>{}),
                                p.value("seed", "")});
     return m;
