@@ -56,7 +56,8 @@ TEST(RobotInLoop, TheScenariosLinkFaultsReachTheRobots) {
   o.robot_watchdog_s = 2.0;
   coop::sim::Scenario sc = short_push(4.0);
   sc.link.loss = 0.5;
-  const auto out = coop::trial::run_realtime_trial(sc, o);
+  const auto out =
+      coop::trial::run_realtime_trial(sc, o, coop::test_support::trial_render_context());
   ASSERT_EQ(out.realtime.robots.size(), 2u);
   for (const auto& r : out.realtime.robots) {
     ASSERT_TRUE(r.peers.parsed);
