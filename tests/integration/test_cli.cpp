@@ -152,7 +152,8 @@ TEST(Cli, BatchResumesAndRefusesAChangedScenario) {
 // Records from before schema_version (version 1) resume; a record of an unknown version stops
 // the batch and summarize with its file and line, and is left as it was.
 TEST(Cli, ResumeReadsOldRecordsAndRefusesAnUnknownSchemaVersion) {
-  const fs::path dir = temp_dir("schema");
+  const coop::test_support::TempDir tmp;
+  const fs::path dir = tmp.path() / "schema";
   const std::string cmd =
       "batch scenarios/exp_a.yaml -j 2 --no-progress --timelapse-trials 0 "
       "--trials 2 --set experiment.time_limit_s=3 --out " +
