@@ -9,19 +9,12 @@
 #include <limits>
 
 #include "coop/trial/record.hpp"
+#include "temp_dir.hpp"
 
 namespace coop::trial {
 namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
-
-std::filesystem::path temp_dir(const std::string& name) {
-  const auto dir = std::filesystem::temp_directory_path() /
-                   ("coop_test_records_" + name + "_" + std::to_string(getpid()));
-  std::filesystem::remove_all(dir);
-  std::filesystem::create_directories(dir);
-  return dir;
-}
 
 std::string write_lines(const std::filesystem::path& path, const std::string& text) {
   std::ofstream(path) << text;
@@ -213,7 +206,8 @@ void expect_error(Fn fn, std::initializer_list<const char*> parts) {
 }
 
 TEST(RecordFiles, AnUnknownSchemaVersionIsRefusedWithFileAndLine) {
-  const auto dir = temp_dir("schema");
+  const test_support::TempDir tmp;
+  const auto dir = tmp.path();
   std::string good = record_to_json(full_record());
   std::string newer = good;
   newer.replace(0, std::string("{\"schema_version\":1").size(), "{\"schema_version\":2");
@@ -228,7 +222,8 @@ TEST(RecordFiles, AnUnknownSchemaVersionIsRefusedWithFileAndLine) {
 TEST(RecordFiles, AnUnknownOutcomeIsAnErrorNamingFileAndLine) {
   EXPECT_THROW(outcome_from_string("sucess"), std::invalid_argument);
   EXPECT_EQ(outcome_from_string("error"), Outcome::kError);
-  const auto dir = temp_dir("outcome");
+  const test_support::TempDir tmp;
+  const auto dir = tmp.path();
   const std::string path =
       write_lines(dir / "trial_0.json", R"({"scenario":"x","trial":0,"seed":1,"outcome":"sucess"})"
                                         "\n");
@@ -278,8 +273,7 @@ TEST(RecordFiles, RecordsCsvColumnsAreUnchanged) {
   const std::string row = record_to_csv(full_record());
   EXPECT_EQ(row.rfind("\"Versuch Ä — 試験 \"\"A\"\"\",7,18446744073709551615,timeout,", 0), 0u)
       << row;
-  EXPECT_NE(row.find(",0.30000000000000004,1e-300,1.5,"), std::string::npos)
-      << row;
+  EXPECT_NE(row.find(",0.30000000000000004,1e-300,1.5,"), std::string::npos) << row;
 }
 
 TraceSample sample(double t, std::size_t robots) {
@@ -301,7 +295,8 @@ std::string slurp(const std::string& path) {
 }
 
 TEST(TraceFiles, HeaderAndRowsAreTheDocumentedColumns) {
-  const auto dir = temp_dir("trace");
+  const test_support::TempDir tmp;
+  const auto dir = tmp.path();
   TrialTrace t;
   t.samples = {sample(0, 2), sample(0.5, 1)};  // the second lacks a robot: empty cells
   const std::string path = (dir / "trace.csv").string();
@@ -331,7 +326,8 @@ TEST(TraceFiles, HeaderAndRowsAreTheDocumentedColumns) {
 }
 
 TEST(TraceFiles, BadTracesNameFileLineAndColumn) {
-  const auto dir = temp_dir("bad_trace");
+  const test_support::TempDir tmp;
+  const auto dir = tmp.path();
   TrialTrace t;
   t.samples = {sample(0, 1), sample(0.5, 1)};
   const std::string path = (dir / "trace.csv").string();
@@ -363,9 +359,9 @@ TEST(TraceFiles, AWriteThatFailsIsAnError) {
       1, RobotTransition{0, Transition{1.5, BehaviorState::kSearch, BehaviorState::kBackoff, "x"}});
   expect_error<std::runtime_error>([&] { write_transitions_csv(transitions, "/dev/full"); },
                                    {"/dev/full", "write failed"});
-  expect_error<std::runtime_error>(
-      [&] { write_trace_csv(t, (temp_dir("nowhere") / "no_dir" / "t.csv").string()); },
-      {"cannot write"});
+  const test_support::TempDir tmp;
+  expect_error<std::runtime_error>([&] { write_trace_csv(t, (tmp / "no_dir" / "t.csv").string()); },
+                                   {"cannot write"});
 }
 
 }  // namespace
