@@ -1,5 +1,6 @@
 #!/usr/bin/env bash
 # Installs every Debian package coop-transport needs. Idempotent; run as root (or with sudo).
+# python3-matplotlib draws the figures (tools/plots/coop_plots.py).
 # chromium opens the HTML report in its test (tools/report-test.sh); slurmctld, slurmd,
 # slurm-client and munge run a throwaway single-node Slurm for tools/slurm-test.sh (the packages'
 # own daemons are not used: the test starts private ones in a temporary folder).
@@ -17,6 +18,7 @@ packages=(
   openssh-server openssh-client
   opencv-doc
   chromium
+  python3-matplotlib
   slurmctld slurmd slurm-client munge
 )
 

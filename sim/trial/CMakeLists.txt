@@ -5,6 +5,12 @@ add_library(coop::results ALIAS coop_results)
 target_include_directories(coop_results PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(coop_results PUBLIC coop::sim_headers coop::behaviors ${OpenCV_LIBS}
                       PRIVATE coop::observer yaml-cpp coop::options)
+# The figures are drawn by tools/plots/coop_plots.py with matplotlib. Debian's python3-matplotlib
+# serves /usr/bin/python3 (a python3 earlier on PATH, e.g. pyenv's, may lack it); $COOP_PYTHON
+# overrides at run time. The source-tree script is the fallback after the installed one.
+set(COOP_PYTHON "/usr/bin/python3" CACHE FILEPATH "Python interpreter with matplotlib")
+target_compile_definitions(coop_results PRIVATE COOP_PYTHON_DEFAULT="${COOP_PYTHON}"
+    COOP_PLOT_SCRIPT_SOURCE="${PROJECT_SOURCE_DIR}/tools/plots/coop_plots.py")
 
 # The closed loop of one trial: placement, stepping, ticking, rendering, Observer, stop conditions.
 add_library(coop_trial STATIC src/placement.cpp src/stop.cpp src/trial.cpp src/trial_metrics.cpp

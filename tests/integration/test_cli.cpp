@@ -217,6 +217,9 @@ TEST(Cli, SweepRunsTheCrossProduct) {
                         "plots/sweep_success_rate.png", "report.html",
                         "behavior.push_min_s=4__behavior.push_max_s=6__seed=7/report.html"})
     EXPECT_TRUE(fs::exists(dir / f)) << f;
+  // Two keys swept together: categories on the x axis (no numeric x_value).
+  EXPECT_NE(slurp(dir / "plots/data/sweep_points.csv").find("success_rate,seed 7,4:6,,"),
+            std::string::npos);
   const auto rec = coop::trial::read_records_jsonl(
       (dir / "behavior.push_min_s=4__behavior.push_max_s=6__seed=7/records.jsonl").string());
   ASSERT_EQ(rec.size(), 1u);
@@ -270,6 +273,10 @@ TEST(Cli, BatchRecordsACrashedWorkerAndSummarizeRoundTrips) {
   // The histogram is of successful trials: none here (4 s trials all time out).
   EXPECT_FALSE(fs::exists(dir / "plots/exp_a_final_distance_hist.png"));
 
+  // summarize re-makes every figure from the results folder alone.
+  fs::remove_all(dir / "plots" / "data");
+  for (const char* ext : {".png", ".svg"})
+    fs::remove(dir / "plots" / ("exp_a_box_paths" + std::string(ext)));
   std::stringstream before;
   before << std::ifstream(dir / "summary.md").rdbuf();
   fs::remove(dir / "summary.md");
@@ -282,6 +289,42 @@ TEST(Cli, BatchRecordsACrashedWorkerAndSummarizeRoundTrips) {
   EXPECT_EQ(before.str(), after.str());
   EXPECT_NE(after.str().find("| exp_a | 3 | 0 | 2 | 1 | 0.0 % |"), std::string::npos)
       << after.str();
+  for (const char* f : {"plots/exp_a_box_paths.png", "plots/exp_a_box_paths.svg",
+                        "plots/data/figures.csv", "plots/data/exp_a_paths.csv"})
+    EXPECT_TRUE(fs::exists(dir / f)) << f;
+  const std::string report = slurp(dir / "report.html");
+  EXPECT_NE(report.find("<img src=\"plots/exp_a_box_paths.png\""), std::string::npos);
+  EXPECT_NE(report.find("<a href=\"plots/exp_a_box_paths.svg\""), std::string::npos);
+}
+
+// Without matplotlib (a python that skips its site packages) a batch stops before any trial
+// runs, and says which package to install; so does summarize.
+TEST(Cli, MissingMatplotlibStopsABatchBeforeAnyTrial) {
+  const fs::path dir = temp_dir("no_matplotlib");
+  const fs::path python = dir / "python-without-site";
+  std::ofstream(python) << "#!/bin/sh\nexec python3 -S \"$@\"\n";
+  fs::permissions(python, fs::perms::owner_all);
+  const std::string env = "COOP_PYTHON=" + python.string();
+  const Result r =
+      run("batch scenarios/exp_a.yaml --trials 1 --out " + (dir / "out").string(), env);
+  EXPECT_EQ(r.exit_code, 3) << r.output;
+  EXPECT_NE(r.output.find("python3-matplotlib"), std::string::npos) << r.output;
+  EXPECT_FALSE(fs::exists(dir / "out" / "trials")) << "a trial ran:\n" << r.output;
+}
+
+// One numeric key swept (two keys, as in SweepRunsTheCrossProduct, are categories): its values go
+// to the plot data as numbers (a numeric axis).
+TEST(Cli, SweepOfANumericKeyPlotsItsValues) {
+  const fs::path dir = temp_dir("sweep_numeric");
+  const Result r =
+      run("sweep scenarios/exp_a.yaml --grid experiment.time_limit_s=1,1.5 --trials 1 "
+          "-j 2 --no-progress --out " +
+          dir.string());
+  EXPECT_EQ(r.exit_code, 1) << r.output;  // 1 s trials time out
+  const std::string points = slurp(dir / "plots" / "data" / "sweep_points.csv");
+  EXPECT_NE(points.find("success_rate,scenario seed,1.5,1.5,0,"), std::string::npos) << points;
+  for (const char* f : {"plots/sweep_success_rate.png", "plots/sweep_success_rate.svg"})
+    EXPECT_TRUE(fs::exists(dir / f)) << f;
 }
 
 }  // namespace

@@ -6,6 +6,7 @@
 #include <filesystem>
 
 #include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
 #include <opencv2/videoio.hpp>
 
 #include "coop/sim/geometry.hpp"
@@ -101,6 +102,41 @@ TEST(TimeLapse, WithABackgroundKeepsOnlyTheMovingObjects) {
   EXPECT_EQ(still.kept_bytes(), 0u);
   EXPECT_EQ(cv::norm(still.compose(), background, cv::NORM_INF), 0.0);
   EXPECT_THROW(still.set_background(background), std::logic_error);
+}
+
+TEST(TimeLapse, StampsEachExposureWithItsTimeAndDrawsAKey) {
+  const Scenario sc = arena1();
+  SceneRenderer r(context(), sc);
+  const auto trial = sliding_box(sc, 5);
+  TimeLapseOptions no_stamps;
+  no_stamps.stamps = false;
+  TimeLapse timed, untimed, unstamped(no_stamps);
+  const cv::Mat background = background_of(r, trial[0]);
+  for (TimeLapse* l : {&timed, &untimed, &unstamped}) l->set_background(background);
+  for (std::size_t k = 0; k < trial.size(); ++k) {
+    const cv::Mat frame = r.render_overhead(trial[k]);
+    timed.add(frame, 10.0 * k);
+    untimed.add(frame);
+    unstamped.add(frame, 10.0 * k);
+  }
+  const cv::Mat picture = timed.compose(), plain = untimed.compose();
+  if (std::getenv("COOP_RENDER_KEEP") != nullptr) cv::imwrite("/tmp/lapse_stamped.png", picture);
+  // Without a time, or with stamps off, nothing is written on the picture.
+  EXPECT_EQ(cv::norm(unstamped.compose(), plain, cv::NORM_INF), 0.0);
+  cv::Mat diff;
+  cv::absdiff(picture, plain, diff);
+  cv::cvtColor(diff, diff, cv::COLOR_BGR2GRAY);
+  const cv::Mat written = diff > 60;
+  // A label on every exposure (the frames do not overlap: none is left out) ...
+  for (std::size_t k = 0; k < trial.size(); ++k) {
+    SCOPED_TRACE("exposure " + std::to_string(k));
+    const Pose2& box = trial[k].box.pose;
+    const cv::Point2d c = r.overhead_model().project(Vec3{box.x, box.y, 0.1});
+    const cv::Rect near(static_cast<int>(c.x) - 50, static_cast<int>(c.y) - 30, 100, 60);
+    EXPECT_GT(cv::countNonZero(written(near & cv::Rect(0, 0, diff.cols, diff.rows))), 20);
+  }
+  // ... and the key in the top-left corner.
+  EXPECT_GT(cv::countNonZero(written(cv::Rect(0, 0, diff.cols / 4, diff.rows / 12))), 100);
 }
 
 TEST(TimeLapse, ThinsFramesAndWritesPng) {

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
@@ -72,6 +73,11 @@ std::filesystem::path temp_dir(const std::string& name) {
   std::filesystem::remove_all(dir);
   std::filesystem::create_directories(dir);
   return dir;
+}
+
+std::string read_text(const std::filesystem::path& p) {
+  std::ifstream in(p);
+  return std::string(std::istreambuf_iterator<char>(in), {});
 }
 
 TEST(Records, JsonRoundTripKeepsEveryField) {
@@ -207,7 +213,7 @@ TEST(Summary, RecordsFileRoundTripGivesTheSameSummary) {
   EXPECT_EQ(summary_markdown(summarise(back), "x"), summary_markdown(summarise(recs), "x"));
 }
 
-TEST(Plots, DrawsEveryPlotAsReadablePng) {
+TEST(Plots, WritesEachScenariosFigureDataAndDrawsThem) {
   const auto dir = temp_dir("plots");
   std::vector<PlotTrial> trials;
   for (int i = 0; i < 6; ++i) {
@@ -216,23 +222,28 @@ TEST(Plots, DrawsEveryPlotAsReadablePng) {
     t.record.time_share[static_cast<std::size_t>(BehaviorState::kSearch)] = 0.2;
     trials.push_back(t);
   }
-  const auto files = write_plots(trials, (dir / "plots").string());
-  ASSERT_EQ(files.size(), 3u);  // box paths, histogram, robot paths (searching robots)
-  for (const std::string& f : files) {
+  trials.push_back({synthetic("Exp E", 6, 5, Outcome::kError), {}});  // errors are not drawn
+  const std::string plots = (dir / "plots").string();
+  const auto figures = write_plot_data(trials, plots);
+  ASSERT_EQ(figures.size(), 3u);  // box paths, histogram, robot paths (searching robots)
+  const std::string trials_csv = read_text(dir / "plots" / "data" / "Exp_E_trials.csv");
+  EXPECT_EQ(std::count(trials_csv.begin(), trials_csv.end(), '\n'), 7) << trials_csv;  // + header
+  // 40 samples 5 cm apart: none thinned; the box and two robots each.
+  const std::string paths = read_text(dir / "plots" / "data" / "Exp_E_paths.csv");
+  EXPECT_EQ(std::count(paths.begin(), paths.end(), '\n'), 1 + 6 * 40 * 3);
+  const auto pngs = draw_plots(require_plot_tool(), {plots}, figures);
+  ASSERT_EQ(pngs.size(), 3u);
+  for (const std::string& f : pngs) {
     const cv::Mat img = cv::imread(f);
     ASSERT_FALSE(img.empty()) << f;
-    EXPECT_GT(img.cols, 500);
-    // Not blank: some dark pixels (axes, text) and some coloured ones (paths, bars).
-    cv::Mat grey;
-    cv::cvtColor(img, grey, cv::COLOR_BGR2GRAY);
-    EXPECT_GT(cv::countNonZero(grey < 60), 500) << f;
+    EXPECT_EQ(img.cols, kFigureWidthPx) << f;
+    EXPECT_EQ(img.rows, kFigureHeightPx) << f;
+    if (f.find("_paths.png") == std::string::npos) continue;
+    EXPECT_NE(
+        read_text(std::filesystem::path(f).replace_extension(".svg")).find("trial 5 (timeout)"),
+        std::string::npos)
+        << f;
   }
-}
-
-TEST(Plots, HistogramCountsEveryFiniteValue) {
-  const cv::Mat img = plot_histogram({1, 2, 3, kNaN, 8}, 8, "t", "mm");
-  EXPECT_FALSE(img.empty());
-  EXPECT_THROW(plot_histogram({1}, 0, "t", "mm"), std::invalid_argument);
 }
 
 TEST(Summary, ThesisTablesBesideExperimentsAAndBOnly) {

@@ -6,3 +6,6 @@ endif()
 add_executable(coop main.cpp options.cpp run.cpp run_external.cpp batch.cpp summarize.cpp
                     campaign.cpp sweep.cpp slurm.cpp report.cpp)
 target_link_libraries(coop PRIVATE coop::trial coop::scenario coop::options coop::tool yaml-cpp)
+# The plotting script coop runs (sim/trial/src/plots.cpp finds it at PREFIX/share/coop-transport
+# beside PREFIX/bin/coop, else in the source tree).
+install(PROGRAMS ${PROJECT_SOURCE_DIR}/tools/plots/coop_plots.py DESTINATION share/coop-transport)

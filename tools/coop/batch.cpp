@@ -19,6 +19,7 @@
 
 #include "campaign.hpp"
 #include "cli.hpp"
+#include "coop/trial/plots.hpp"
 #include "coop/trial/trial.hpp"
 #include "coop_tool.hpp"
 
@@ -356,6 +357,7 @@ int run_local(const BatchPlan& plan, const BatchOptions& o, const std::string& e
 
 int cmd_batch(const BatchOptions& o, const std::string& exe) {
   if (!o.slurm.enabled) hold_stop_signals();
+  trial::require_plot_tool();  // a missing matplotlib stops the batch before any trial runs
   const BatchPlan plan = plan_batch(o);
   if (!o.slurm.dry_run) write_manifest(o.common.out_dir, plan.manifest);
   if (o.slurm.enabled) return submit_slurm({{o, plan}}, o.slurm, exe, o.common.out_dir);

@@ -141,8 +141,15 @@ struct FolderStatus {
 };
 /// Whether DIR/trials holds any record.
 bool scan_any_records(const std::string& dir);
+/// Figures whose data is written but not drawn yet, and the folders whose report waits for them:
+/// a sweep draws every point's figures in one run of the plotting script (one matplotlib import).
+struct PendingPlots {
+  std::vector<std::string> plots_dirs, figures, reports;
+};
 /// Scenarios in `order` first (as given to batch), the others alphabetically; trials by index.
-FolderStatus summarize_dir(const std::string& dir, const std::vector<std::string>& order);
+/// With `pending`, the figures and report.html are left to the caller (added to `pending`).
+FolderStatus summarize_dir(const std::string& dir, const std::vector<std::string>& order,
+                           PendingPlots* pending = nullptr);
 /// Writes DIR/report.html from the files summarize_dir wrote; returns its path.
 std::string write_report(const std::string& dir);
 

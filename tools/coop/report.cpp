@@ -153,9 +153,14 @@ void figures(std::ostringstream& o, const fs::path& dir, const std::string& filt
   std::sort(pics.begin(), pics.end());
   if (pics.empty()) return;
   o << "<h2>" << heading << "</h2>\n";
-  for (const std::string& p : pics)
-    o << "<figure><a href=\"plots/" << esc(p) << "\"><img src=\"plots/" << esc(p) << "\" alt=\""
-      << esc(p) << "\"></a><figcaption>" << esc(p) << "</figcaption></figure>\n";
+  // The PNG on the page; it links to the vector version (SVG) where there is one.
+  for (const std::string& p : pics) {
+    const std::string svg = fs::path(p).replace_extension(".svg").string();
+    const bool vector = fs::exists(dir / "plots" / svg);
+    o << "<figure><a href=\"plots/" << esc(vector ? svg : p) << "\"><img src=\"plots/" << esc(p)
+      << "\" alt=\"" << esc(p) << "\"></a><figcaption>" << esc(p)
+      << (vector ? " (click for SVG)" : "") << "</figcaption></figure>\n";
+  }
 }
 
 // One row per trial; the swatch is the trial's colour in that scenario's path plots.

@@ -93,7 +93,8 @@ bool scan_any_records(const std::string& dir) {
   return false;
 }
 
-FolderStatus summarize_dir(const std::string& dir, const std::vector<std::string>& order) {
+FolderStatus summarize_dir(const std::string& dir, const std::vector<std::string>& order,
+                           PendingPlots* pending) {
   const fs::path trials_dir = fs::path(dir) / "trials";
   if (!fs::is_directory(trials_dir))
     throw InputError(dir + ": no trials/ folder (not a results folder?)");
@@ -131,27 +132,41 @@ FolderStatus summarize_dir(const std::string& dir, const std::vector<std::string
   std::string md = trial::summary_markdown(sums, "Experiment results");
   const std::string problems = missing_and_errors(dir, records, status);
   md += problems;
-  const std::vector<std::string> plots =
-      trial::write_plots(trials, (fs::path(dir) / "plots").string());
+  const trial::PlotTool tool = trial::require_plot_tool();
+  const std::vector<std::string> figures =
+      trial::write_plot_data(trials, (fs::path(dir) / "plots").string());
   md += "\n## Plots\n\n";
-  std::vector<std::string> pictures = plots;
+  std::vector<std::string> pictures;
+  for (const std::string& f : figures) pictures.push_back(f + ".png");
   for (const fs::directory_entry& f : fs::directory_iterator(fs::path(dir) / "plots"))
     if (f.path().filename().string().find("_timelapse.png") != std::string::npos)
       pictures.push_back(f.path().string());
   std::sort(pictures.begin(), pictures.end());
   for (const std::string& p : pictures) {
     const std::string rel = fs::relative(p, dir).string();
-    md += "- [" + rel + "](" + rel + ")\n";
+    const std::string svg = fs::path(rel).replace_extension(".svg").string();
+    const bool vector = std::find(figures.begin(), figures.end(),
+                                  fs::path(p).replace_extension("").string()) != figures.end();
+    md += "- [" + rel + "](" + rel + ")" + (vector ? " ([SVG](" + svg + "))" : "") + "\n";
   }
   trial::write_file_atomic((fs::path(dir) / "summary.md").string(), md);
   trial::write_file_atomic((fs::path(dir) / "summary.csv").string(), trial::summary_csv(sums));
-  const std::string report = write_report(dir);
   std::printf("%s", md.substr(0, md.find("\n## Ground truth")).c_str());
   if (!problems.empty()) std::printf("%s", problems.c_str());
+  const std::string plots_dir = (fs::path(dir) / "plots").string();
+  if (pending) {
+    pending->plots_dirs.push_back(plots_dir);
+    pending->figures.insert(pending->figures.end(), figures.begin(), figures.end());
+    pending->reports.push_back(dir);
+    std::printf("\nwrote %s/summary.md, summary.csv, records.jsonl, records.csv\n", dir.c_str());
+    return status;
+  }
+  trial::draw_plots(tool, {plots_dir}, figures);
+  const std::string report = write_report(dir);
   std::printf(
-      "\nwrote %s/summary.md, summary.csv, records.jsonl, records.csv, %zu plots in %s/plots and "
-      "%s\n",
-      dir.c_str(), plots.size(), dir.c_str(), report.c_str());
+      "\nwrote %s/summary.md, summary.csv, records.jsonl, records.csv, %zu figures (PNG and SVG) "
+      "in %s/plots and %s\n",
+      dir.c_str(), figures.size(), dir.c_str(), report.c_str());
   return status;
 }
 

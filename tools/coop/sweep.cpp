@@ -3,13 +3,13 @@
 // swept value. `coop summarize SWEEP_DIR` re-makes them (the merge step after Slurm).
 #include <yaml-cpp/yaml.h>
 
+#include <algorithm>
 #include <cctype>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <sstream>
-
-#include <opencv2/imgcodecs.hpp>
 
 #include "campaign.hpp"
 #include "cli.hpp"
@@ -149,6 +149,24 @@ const MetricColumn kMetrics[] = {
     {"path_efficiency", "PE", &trial::MetricStats::path_efficiency},
 };
 
+// The points' x positions when one key is swept and each of its values is a number (so the
+// plot's axis is to scale), else empty: the points are categories in sweep order.
+std::vector<double> numeric_axis(const SweepManifest& m, const std::vector<std::string>& labels) {
+  if (m.keys.size() != 1) return {};
+  std::vector<double> out;
+  for (const std::string& label : labels) {
+    const auto p = std::find_if(m.points.begin(), m.points.end(),
+                                [&](const Point& q) { return q.label == label; });
+    if (p == m.points.end() || p->overrides.size() != 1) return {};
+    const std::string value = p->overrides.front().substr(p->overrides.front().find('=') + 1);
+    char* end = nullptr;
+    const double v = std::strtod(value.c_str(), &end);
+    if (value.empty() || *end != '\0' || !std::isfinite(v)) return {};
+    out.push_back(v);
+  }
+  return out;
+}
+
 std::string num(double v) {
   if (!std::isfinite(v)) return "";
   char buf[32];
@@ -171,13 +189,15 @@ int summarize_sweep(const std::string& dir) {
   std::vector<std::string> xs, seeds;
   std::map<std::string, std::map<std::string, trial::ScenarioSummary>> by_seed;
   FolderStatus total;
+  PendingPlots pending;  // every point's figures, drawn with the sweep's in one script run
+  const trial::PlotTool tool = trial::require_plot_tool();
   for (const Point& p : m.points) {
     const std::string pdir = (fs::path(dir) / p.name).string();
     trial::ScenarioSummary s;
     FolderStatus st;
     if (scan_any_records(pdir)) {
       std::printf("== %s\n", p.name.c_str());
-      st = summarize_dir(pdir, {});
+      st = summarize_dir(pdir, {}, &pending);
       std::vector<trial::TrialRecord> recs;
       const auto manifest = read_manifest(pdir);
       if (manifest && !manifest->scenarios.empty())
@@ -228,26 +248,24 @@ int summarize_sweep(const std::string& dir) {
     }
     return out;
   };
-  std::vector<std::string> plots;
-  auto save = [&](const std::string& name, const cv::Mat& img) {
-    const std::string path = (fs::path(dir) / "plots" / name).string();
-    if (!cv::imwrite(path, img)) throw std::runtime_error(path + ": cannot write PNG");
-    plots.push_back(path);
-  };
+  const std::vector<double> x_values = numeric_axis(m, xs);
   const std::string label = trial::safe_file_name(fs::path(m.scenario).stem().string());
+  std::vector<trial::SweepFigure> figures;
   for (const MetricColumn& c : kMetrics)
-    save(std::string("sweep_") + c.key + ".png",
-         trial::plot_sweep(
-             xs,
-             series_of([&](const trial::ScenarioSummary& s) { return (s.observer.*(c.stat)).mean; },
-                       [&](const trial::ScenarioSummary& s) { return (s.observer.*(c.stat)).sd; }),
-             label + ": " + c.axis, x_label, c.axis));
-  save("sweep_success_rate.png",
-       trial::plot_sweep(
-           xs,
-           series_of([](const trial::ScenarioSummary& s) { return 100.0 * trial::success_rate(s); },
-                     [](const trial::ScenarioSummary&) { return trial::kNaN; }),
-           label + ": success rate", x_label, "success rate (%)"));
+    figures.push_back(
+        {c.key, label + ": " + c.axis, x_label, c.axis, xs, x_values,
+         series_of([&](const trial::ScenarioSummary& s) { return (s.observer.*(c.stat)).mean; },
+                   [&](const trial::ScenarioSummary& s) { return (s.observer.*(c.stat)).sd; })});
+  figures.push_back(
+      {"success_rate", label + ": success rate", x_label, "success rate (%)", xs, x_values,
+       series_of([](const trial::ScenarioSummary& s) { return 100.0 * trial::success_rate(s); },
+                 [](const trial::ScenarioSummary&) { return trial::kNaN; })});
+  const std::vector<std::string> plots =
+      trial::write_sweep_plot_data(figures, (fs::path(dir) / "plots").string());
+  pending.plots_dirs.push_back((fs::path(dir) / "plots").string());
+  pending.figures.insert(pending.figures.end(), plots.begin(), plots.end());
+  trial::draw_plots(tool, pending.plots_dirs, pending.figures);
+  for (const std::string& point : pending.reports) write_report(point);
   const std::string report = write_report(dir);
   std::printf("\nwrote %s/sweep.csv (%zu points), %zu plots in %s/plots and %s\n", dir.c_str(),
               m.points.size(), plots.size(), dir.c_str(), report.c_str());
@@ -256,6 +274,7 @@ int summarize_sweep(const std::string& dir) {
 
 int cmd_sweep(const SweepOptions& o, const std::string& exe) {
   if (!o.batch.slurm.enabled) hold_stop_signals();
+  trial::require_plot_tool();  // a missing matplotlib stops the sweep before any trial runs
   const std::vector<Point> points = cross_product(o);
   SweepManifest m{
       shell_command(g_command_line), COOP_VERSION, o.batch.common.scenarios.front(), {}, points};

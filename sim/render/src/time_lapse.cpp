@@ -1,4 +1,6 @@
 #include <algorithm>
+#include <cmath>
+#include <cstdio>
 #include <stdexcept>
 
 #include <opencv2/imgcodecs.hpp>
@@ -29,24 +31,24 @@ cv::Mat TimeLapse::moving_mask(const cv::Mat& frame, const cv::Mat& background) 
   return mask;
 }
 
-TimeLapse::Kept TimeLapse::keep(const cv::Mat& frame) const {
+TimeLapse::Kept TimeLapse::keep(const cv::Mat& frame, double time_s) const {
   if (background_.empty())
-    return {frame.clone(), cv::Mat(), cv::Rect(0, 0, frame.cols, frame.rows)};
+    return {frame.clone(), cv::Mat(), cv::Rect(0, 0, frame.cols, frame.rows), time_s};
   if (frame.size() != background_.size())
     throw std::invalid_argument("TimeLapse: background size differs from the frames");
   // The moving objects are a few per cent of a 1920×1080 frame: keep only their bounding box.
   const cv::Mat mask = moving_mask(frame, background_);
   const cv::Rect rect = cv::boundingRect(mask);
-  return {frame(rect).clone(), mask(rect).clone(), rect};
+  return {frame(rect).clone(), mask(rect).clone(), rect, time_s};
 }
 
-void TimeLapse::add(const cv::Mat& bgr) {
+void TimeLapse::add(const cv::Mat& bgr, double time_s) {
   CV_Assert(bgr.type() == CV_8UC3);
   if (added_ > 0 && bgr.size() != size_)
     throw std::invalid_argument("TimeLapse: frame size differs from the first frame");
   size_ = bgr.size();
   if (added_++ % stride_ != 0) return;
-  frames_.push_back(keep(bgr));
+  frames_.push_back(keep(bgr, time_s));
   if (static_cast<int>(frames_.size()) > options_.max_frames) {
     // Keep frames 0, 2, 4, ...: the interval doubles, the spacing stays regular.
     std::vector<Kept> kept;
@@ -101,7 +103,83 @@ cv::Mat TimeLapse::compose() const {
   }
   cv::Mat out;
   result.convertTo(out, CV_8UC3);
+  if (options_.stamps) draw_stamps(out, background);
   return out;
+}
+
+namespace {
+
+constexpr int kFont = cv::FONT_HERSHEY_SIMPLEX;
+
+std::string seconds_text(double t, double step_s) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, step_s >= 1.0 ? "%.0f s" : "%.1f s", t);
+  return buf;
+}
+
+// Dark text with a light halo: readable on the grey floor and on the coloured robots alike.
+void halo_text(cv::Mat& img, const std::string& text, cv::Point at, double scale, int thick) {
+  cv::putText(img, text, at, kFont, scale, cv::Scalar(255, 255, 255), thick + 3, cv::LINE_AA);
+  cv::putText(img, text, at, kFont, scale, cv::Scalar(20, 20, 20), thick, cv::LINE_AA);
+}
+
+}  // namespace
+
+void TimeLapse::draw_stamps(cv::Mat& out, const cv::Mat& background) const {
+  std::vector<std::size_t> timed;
+  for (std::size_t k = 0; k < frames_.size(); ++k)
+    if (std::isfinite(frames_[k].time_s) && !frames_[k].rect.empty()) timed.push_back(k);
+  if (timed.empty()) return;
+  const double scale = std::max(0.35, 0.55 * out.rows / 1080.0);
+  const int thick = out.rows >= 720 ? 2 : 1;
+  const double step_s =
+      timed.size() > 1 ? frames_[timed[1]].time_s - frames_[timed[0]].time_s : 1.0;
+  // Latest first, so the final pose is always labelled; an earlier label that would overlap a
+  // drawn one is left out (ghosts a few seconds apart overlap on a slow push).
+  std::vector<cv::Rect> drawn;
+  for (auto it = timed.rbegin(); it != timed.rend(); ++it) {
+    const Kept& f = frames_[*it];
+    const cv::Mat mask = f.mask.empty() ? moving_mask(f.pixels, background) : f.mask;
+    const cv::Moments m = cv::moments(mask, true);
+    if (m.m00 <= 0) continue;
+    const std::string text = seconds_text(f.time_s, step_s);
+    int base = 0;
+    const cv::Size size = cv::getTextSize(text, kFont, scale, thick, &base);
+    const cv::Point centre(f.rect.x + static_cast<int>(m.m10 / m.m00),
+                           f.rect.y + static_cast<int>(m.m01 / m.m00));
+    const cv::Rect box(centre.x - size.width / 2, centre.y - size.height / 2, size.width,
+                       size.height + base);
+    if (std::any_of(drawn.begin(), drawn.end(),
+                    [&](const cv::Rect& r) { return (r & box).area() > 0; }))
+      continue;
+    drawn.push_back(box);
+    halo_text(out, text, cv::Point(box.x, box.y + size.height), scale, thick);
+  }
+  // The key: what the ghosts and the numbers mean.
+  const std::vector<std::string> lines = {
+      "time-lapse, " + std::to_string(timed.size()) + " exposures every " +
+          seconds_text(step_s, step_s) + " (" +
+          seconds_text(frames_[timed.front()].time_s, step_s) + " to " +
+          seconds_text(frames_[timed.back()].time_s, step_s) + ")",
+      "faint = earlier, solid = last exposure", "labels: simulated time at the exposure"};
+  const double key_scale = scale * 0.9;
+  int width = 0, height = 0, base = 0;
+  for (const std::string& l : lines) {
+    const cv::Size s = cv::getTextSize(l, kFont, key_scale, 1, &base);
+    width = std::max(width, s.width);
+    height = std::max(height, s.height + base);
+  }
+  const int pad = std::max(4, height / 3);
+  const cv::Rect panel(pad, pad, width + 2 * pad,
+                       static_cast<int>(lines.size()) * (height + pad) + pad);
+  cv::Mat roi = out(panel & cv::Rect(0, 0, out.cols, out.rows));
+  cv::addWeighted(roi, 0.25, cv::Mat(roi.size(), roi.type(), cv::Scalar(255, 255, 255)), 0.75, 0.0,
+                  roi);
+  cv::rectangle(out, panel, cv::Scalar(60, 60, 60), 1);
+  for (std::size_t i = 0; i < lines.size(); ++i)
+    cv::putText(out, lines[i],
+                cv::Point(2 * pad, pad + static_cast<int>(i + 1) * (height + pad) - base), kFont,
+                key_scale, cv::Scalar(20, 20, 20), 1, cv::LINE_AA);
 }
 
 void TimeLapse::write_png(const std::string& path) const {

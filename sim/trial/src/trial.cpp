@@ -249,7 +249,7 @@ TrialOutput run_trial(const sim::Scenario& scenario, const TrialOptions& opt) {
         video->write(opt.overlay ? observer::draw_overlay(frame, last) : frame);
       }
       if (timelapse && now + 1e-9 >= next_timelapse_s) {
-        timelapse->add(frame);
+        timelapse->add(frame, now);
         next_timelapse_s += opt.timelapse_interval_s;
       }
     }
@@ -302,7 +302,7 @@ TrialOutput run_trial(const sim::Scenario& scenario, const TrialOptions& opt) {
     out.trace.samples.push_back(sample_of(sc, end, last.points()));
     frames_seen.add(end.time_s, last.points());
     hash = mix_hash(hash, world.state_hash());
-    if (timelapse) timelapse->add(frame);
+    if (timelapse) timelapse->add(frame, end.time_s);
   }
 
   rec.outcome = stop.stop ? Outcome::kSuccess : Outcome::kTimeout;

@@ -1,6 +1,7 @@
 // Products of a trial for people: a time-lapse picture and a video of the Observer's view.
 #pragma once
 
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -18,6 +19,10 @@ struct TimeLapseOptions {
   double first_alpha = 0.3;
   /// Frames kept; beyond it every other frame is dropped (intervals stay regular, doubled).
   int max_frames = 40;
+  /// Writes each exposure's simulated time beside its moving objects and a small key in the
+  /// top-left corner, for frames added with a time (thesis Fig. 33 has neither; a reader needs
+  /// both).
+  bool stamps = true;
 };
 
 /// The thesis's Figure 33 style picture: frames taken at regular intervals, each frame's moving
@@ -30,8 +35,9 @@ class TimeLapse {
   /// each frame's moving objects are kept (a crop), not the whole frame. Call before add();
   /// throws std::logic_error after it.
   void set_background(const cv::Mat& bgr);
-  /// Adds a BGR 8UC3 frame (all frames and the background must have the same size).
-  void add(const cv::Mat& bgr);
+  /// Adds a BGR 8UC3 frame (all frames and the background must have the same size) taken at
+  /// simulated time `time_s` (NaN: unknown, no stamp).
+  void add(const cv::Mat& bgr, double time_s = std::numeric_limits<double>::quiet_NaN());
   int frame_count() const { return static_cast<int>(frames_.size()); }
   /// Bytes of frame pixels held (crops with a background, whole frames without).
   std::size_t kept_bytes() const;
@@ -47,9 +53,11 @@ class TimeLapse {
     cv::Mat pixels;
     cv::Mat mask;
     cv::Rect rect;
+    double time_s;
   };
   cv::Mat moving_mask(const cv::Mat& frame, const cv::Mat& background) const;
-  Kept keep(const cv::Mat& frame) const;
+  Kept keep(const cv::Mat& frame, double time_s) const;
+  void draw_stamps(cv::Mat& out, const cv::Mat& background) const;
   cv::Mat median_background() const;
   TimeLapseOptions options_;
   cv::Mat background_;
