@@ -2,6 +2,7 @@
 // scenario exp_x, trial 2 timed out; a sweep of one numeric key over two seed sets), drawn by
 // tools/plots/coop_plots.py: sizes, axis labels and legend entries are read back from the files.
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <cstdlib>
 #include <filesystem>
@@ -32,7 +33,7 @@ std::size_t count(const std::string& text, const std::string& what) {
 class FixedFolder : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
-    dir_ = fs::temp_directory_path() / "coop_test_plots";
+    dir_ = fs::temp_directory_path() / ("coop_test_plots_" + std::to_string(getpid()));
     fs::remove_all(dir_);
     fs::create_directories(dir_ / "plots");
     fs::copy("tests/trial/plot_data", dir_ / "plots" / "data");
@@ -42,6 +43,7 @@ class FixedFolder : public ::testing::Test {
       figures.push_back((dir_ / "plots" / f).string());
     pngs_ = draw_plots(require_plot_tool(), {(dir_ / "plots").string()}, figures);
   }
+  static void TearDownTestSuite() { fs::remove_all(dir_); }
   static std::string svg(const std::string& stem) {
     return read_text(dir_ / "plots" / (stem + ".svg"));
   }
@@ -103,7 +105,7 @@ class WithoutMatplotlib : public ::testing::Test {
   void SetUp() override {
     real_ = require_plot_tool();
     const PlotTool& real = real_;
-    dir_ = fs::temp_directory_path() / "coop_test_plots_missing";
+    dir_ = fs::temp_directory_path() / ("coop_test_plots_missing_" + std::to_string(getpid()));
     fs::remove_all(dir_);
     fs::create_directories(dir_);
     wrapper_ = dir_ / "python-without-site";
@@ -111,7 +113,10 @@ class WithoutMatplotlib : public ::testing::Test {
     fs::permissions(wrapper_, fs::perms::owner_all);
     setenv("COOP_PYTHON", wrapper_.c_str(), 1);
   }
-  void TearDown() override { unsetenv("COOP_PYTHON"); }
+  void TearDown() override {
+    unsetenv("COOP_PYTHON");
+    fs::remove_all(dir_);
+  }
   PlotTool real_;
   fs::path dir_, wrapper_;
 };
