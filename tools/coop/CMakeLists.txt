@@ -8,3 +8,6 @@ add_executable(coop main.cpp options.cpp run.cpp run_external.cpp batch.cpp summ
 find_package(nlohmann_json 3 REQUIRED)
 target_link_libraries(coop PRIVATE coop::trial coop::scenario coop::options coop::tool yaml-cpp
                                    nlohmann_json::nlohmann_json)
+# The plotting script coop runs (sim/results/src/plots.cpp finds it at PREFIX/share/coop-transport
+# beside PREFIX/bin/coop, else in the source tree).
+install(PROGRAMS ${PROJECT_SOURCE_DIR}/tools/plots/coop_plots.py DESTINATION share/coop-transport)

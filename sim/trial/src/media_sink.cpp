@@ -41,13 +41,14 @@ void MediaSink::add_frame(const cv::Mat& frame, const observer::Detections& dete
     video_->write(overlay_on_ ? observer::draw_overlay(frame, detections) : frame);
   }
   if (timelapse_due(now_s)) {
-    timelapse_->add(frame);
+    timelapse_->add(frame, now_s);
     next_timelapse_s_ += interval_s_;
   }
 }
 
-void MediaSink::add_final_frame(const cv::Mat& frame, const observer::Detections& detections) {
-  if (timelapse_) timelapse_->add(frame);
+void MediaSink::add_final_frame(const cv::Mat& frame, const observer::Detections& detections,
+                                double now_s) {
+  if (timelapse_) timelapse_->add(frame, now_s);
   if (overlay_on_) {
     overlay_frame_ = frame.clone();
     overlay_detections_ = detections;

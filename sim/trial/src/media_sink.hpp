@@ -30,8 +30,8 @@ class MediaSink {
   bool wants_frame(double now_s) const;
   /// An Observer frame at `now_s` and what the Observer detected in it.
   void add_frame(const cv::Mat& frame, const observer::Detections& detections, double now_s);
-  /// The trial's final frame: the time-lapse's last picture, the overlay's frame.
-  void add_final_frame(const cv::Mat& frame, const observer::Detections& detections);
+  /// The trial's final frame at `now_s`: the time-lapse's last picture, the overlay's frame.
+  void add_final_frame(const cv::Mat& frame, const observer::Detections& detections, double now_s);
   /// Finishes every file; returns their paths. Throws std::runtime_error on a write failure.
   std::vector<std::string> close();
 

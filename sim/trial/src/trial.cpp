@@ -66,7 +66,8 @@ struct Trial::Impl {
     if (sc.eye.mode == sim::SensingMode::kProjected)
       eye_geometry = std::make_unique<sim::projected::ProjectedEye>(sc);
     wire_robots();
-    media = std::make_unique<MediaSink>(opt, sc.experiment.observer.rate_hz, renderer.get(), world.snapshot());
+    media = std::make_unique<MediaSink>(opt, sc.experiment.observer.rate_hz, renderer.get(),
+                                        world.snapshot());
     fill_record_start(out.record, scenario, sc, opt.trial, placed.seed, placed.placement);
     step_index = world.snapshot().step;
   }
@@ -152,7 +153,7 @@ struct Trial::Impl {
     const sim::WorldSnapshot end = world.snapshot();
     last = overhead.detect_final(end, ++seq, media->active(), frame);
     log.add(sc, end, last.points(), world.state_hash());
-    media->add_final_frame(frame, last);
+    media->add_final_frame(frame, last, end.time_s);
     out.record.outcome = stop.stop ? Outcome::kSuccess : Outcome::kTimeout;
     fill_record_end(out.record, sc, overhead.camera(), log.trace, end, placed.placement.box, stop,
                     log.tally);
