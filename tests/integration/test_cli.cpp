@@ -338,7 +338,8 @@ TEST(Cli, BatchRecordsACrashedWorkerAndSummarizeRoundTrips) {
 // Without matplotlib (a python that skips its site packages) a batch stops before any trial
 // runs, and says which package to install; so does summarize.
 TEST(Cli, MissingMatplotlibStopsABatchBeforeAnyTrial) {
-  const fs::path dir = temp_dir("no_matplotlib");
+  const coop::test_support::TempDir tmp;
+  const fs::path dir = tmp.path() / "no_matplotlib";
   const fs::path python = dir / "python-without-site";
   std::ofstream(python) << "#!/bin/sh\nexec python3 -S \"$@\"\n";
   fs::permissions(python, fs::perms::owner_all);
@@ -353,7 +354,8 @@ TEST(Cli, MissingMatplotlibStopsABatchBeforeAnyTrial) {
 // One numeric key swept (two keys, as in SweepRunsTheCrossProduct, are categories): its values go
 // to the plot data as numbers (a numeric axis).
 TEST(Cli, SweepOfANumericKeyPlotsItsValues) {
-  const fs::path dir = temp_dir("sweep_numeric");
+  const coop::test_support::TempDir tmp;
+  const fs::path dir = tmp.path() / "sweep_numeric";
   const Result r =
       run("sweep scenarios/exp_a.yaml --grid experiment.time_limit_s=1,1.5 --trials 1 "
           "-j 2 --no-progress --out " +
