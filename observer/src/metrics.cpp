@@ -1,4 +1,5 @@
 #include "coop/observer/metrics.hpp"
+#include "coop/platform/math.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -38,7 +39,7 @@ double axis_angle_deg(const TraceSample& from, const TraceSample& to) {
   const cv::Point2d a = from.marker_a - from.marker_b, b = to.marker_a - to.marker_b;
   // atan2(|a×b|, a·b) = arccos of the normalised dot product, without its loss of precision
   // near 0° and 180°.
-  return std::atan2(std::abs(a.cross(b)), a.dot(b)) * 180.0 / M_PI;
+  return std::atan2(std::abs(a.cross(b)), a.dot(b)) * 180.0 / coop::kPi;
 }
 
 std::vector<TraceSample> keep_marker_identity(std::vector<TraceSample> trace) {

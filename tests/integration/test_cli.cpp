@@ -153,7 +153,7 @@ TEST(Cli, BatchResumesAndRefusesAChangedScenario) {
 // the batch and summarize with its file and line, and is left as it was.
 TEST(Cli, ResumeReadsOldRecordsAndRefusesAnUnknownSchemaVersion) {
   const coop::test_support::TempDir tmp;
-  const fs::path dir = tmp.path() / "schema";
+  const fs::path dir = tmp.path();
   const std::string cmd =
       "batch scenarios/exp_a.yaml -j 2 --no-progress --timelapse-trials 0 "
       "--trials 2 --set experiment.time_limit_s=3 --out " +
@@ -339,7 +339,7 @@ TEST(Cli, BatchRecordsACrashedWorkerAndSummarizeRoundTrips) {
 // runs, and says which package to install; so does summarize.
 TEST(Cli, MissingMatplotlibStopsABatchBeforeAnyTrial) {
   const coop::test_support::TempDir tmp;
-  const fs::path dir = tmp.path() / "no_matplotlib";
+  const fs::path dir = tmp.path();
   const fs::path python = dir / "python-without-site";
   std::ofstream(python) << "#!/bin/sh\nexec python3 -S \"$@\"\n";
   fs::permissions(python, fs::perms::owner_all);
@@ -355,7 +355,7 @@ TEST(Cli, MissingMatplotlibStopsABatchBeforeAnyTrial) {
 // to the plot data as numbers (a numeric axis).
 TEST(Cli, SweepOfANumericKeyPlotsItsValues) {
   const coop::test_support::TempDir tmp;
-  const fs::path dir = tmp.path() / "sweep_numeric";
+  const fs::path dir = tmp.path();
   const Result r =
       run("sweep scenarios/exp_a.yaml --grid experiment.time_limit_s=1,1.5 --trials 1 "
           "-j 2 --no-progress --out " +

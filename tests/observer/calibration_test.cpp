@@ -13,6 +13,7 @@
 #include "camera_fixture.hpp"
 #include "coop/observer/calibration.hpp"
 #include "coop/observer/floor_mapper.hpp"
+#include "coop/platform/math.hpp"
 #include "temp_dir.hpp"
 
 namespace coop::observer {
@@ -111,7 +112,7 @@ TEST(FloorMapper, RaisedPlanesAndRaysAboveTheHorizon) {
 }
 
 TEST(FloorBoard, CornersFollowOriginYawAndOrder) {
-  FloorBoard fb{ChessboardSpec{{4, 3}, 0.1}, {1.0, 2.0}, M_PI / 2, false};
+  FloorBoard fb{ChessboardSpec{{4, 3}, 0.1}, {1.0, 2.0}, coop::kPi / 2, false};
   std::vector<cv::Point3f> p = floor_board_points(fb);
   ASSERT_EQ(p.size(), 12u);
   EXPECT_NEAR(p[0].x, 1.0, 1e-6);

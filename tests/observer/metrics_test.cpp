@@ -6,11 +6,12 @@
 
 #include "camera_fixture.hpp"
 #include "coop/observer/metrics.hpp"
+#include "coop/platform/math.hpp"
 
 namespace coop::observer {
 namespace {
 
-constexpr double kDeg = M_PI / 180.0;
+constexpr double kDeg = coop::kPi / 180.0;
 
 // A box of half-length `half` centred at c with its marker axis at `angle_deg`.
 TraceSample box_at(double t, cv::Point2d c, double angle_deg, cv::Point2d goal,

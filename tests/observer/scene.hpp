@@ -9,6 +9,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "coop/observer/config.hpp"
+#include "coop/platform/math.hpp"
 
 namespace coop::observer::testing {
 
@@ -39,7 +40,7 @@ inline cv::Point2d fill_square(cv::Mat& img, cv::Point2d c, double side, double 
   constexpr int kShift = 8;
   std::vector<cv::Point> pts;
   for (int k = 0; k < 4; ++k) {
-    const double a = angle_rad + M_PI / 4 + k * M_PI / 2;
+    const double a = angle_rad + coop::kPi / 4 + k * coop::kPi / 2;
     const double r = side / std::sqrt(2.0);
     pts.emplace_back(cvRound((c.x + r * std::cos(a)) * (1 << kShift)),
                      cvRound((c.y + r * std::sin(a)) * (1 << kShift)));

@@ -14,6 +14,7 @@
 
 #include "coop/behaviors/red_blob.hpp"
 #include "coop/observer/detector.hpp"
+#include "coop/platform/math.hpp"
 #include "coop/sim/projected/projected_sensing.hpp"
 #include "coop/sim/render/scene_renderer.hpp"
 #include "coop/sim/scenario_loader.hpp"
@@ -87,8 +88,8 @@ std::vector<WorldSnapshot> snapshots(const Scenario& sc) {
   for (double fy : {0.2, 0.5, 0.8})
     for (double fx : {0.3, 0.7})
       for (double deg : {0.0, 30.0, 90.0, 135.0}) {
-        const WorldSnapshot s =
-            moved(start, Pose2{fx * sc.arena.width_m, fy * sc.arena.length_m, deg * M_PI / 180.0});
+        const WorldSnapshot s = moved(
+            start, Pose2{fx * sc.arena.width_m, fy * sc.arena.length_m, deg * coop::kPi / 180.0});
         if (inside(sc, s)) out.push_back(s);
       }
   return out;

@@ -4,6 +4,7 @@
 
 #include <string>
 
+#include "coop/platform/math.hpp"
 #include "render_fixture.hpp"
 
 namespace coop::sim::render::test {
@@ -75,7 +76,7 @@ std::vector<Step> sequence(const Scenario& sc, bool noise) {
         Pose2{lerp(0.2 * w, 0.8 * w, t), lerp(0.2 * l, 0.8 * l, t), lerp(0.0, 1.3, t)};
     const double a = 6.0 * t;
     s.snap.robots[0].pose = Pose2{s.snap.box.pose.x + 0.55 * std::cos(a),
-                                  s.snap.box.pose.y + 0.55 * std::sin(a), a + 0.5 * M_PI};
+                                  s.snap.box.pose.y + 0.55 * std::sin(a), a + 0.5 * coop::kPi};
     Pose2& r1 = s.snap.robots[1].pose;
     r1 = Pose2{lerp(0.8 * w, 0.3 * w, t), 0.25 * l, deg(40.0 * k)};
     if (k == 7) r1 = Pose2{w + 6.0, 0.5 * l, 0.0};             // far off to the side

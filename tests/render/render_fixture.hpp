@@ -8,12 +8,13 @@
 #include <opencv2/core.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include "coop/platform/math.hpp"
 #include "coop/sim/render/scene_renderer.hpp"
 
 namespace coop::sim::render::test {
 
 inline double deg(double d) {
-  return d * M_PI / 180.0;
+  return d * coop::kPi / 180.0;
 }
 
 /// One context per process, as in production.

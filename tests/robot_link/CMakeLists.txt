@@ -3,9 +3,11 @@
 if(COOP_ROBOT_ONLY OR NOT TARGET coop_trial)
   return()
 endif()
+find_package(nlohmann_json 3 REQUIRED)
 coop_add_test(robot_link_tests SOURCES libkhepera_sim_test.cpp processes_test.cpp
               realtime_parse_test.cpp
-              LIBS coop::libkhepera_sim coop::robot_link coop::trial coop::scenario coop::world)
+              LIBS coop::libkhepera_sim coop::robot_link coop::trial coop::scenario coop::world
+                   nlohmann_json::nlohmann_json)
 
 # coop-robot as tools/robot builds it, from the same sources and the same backend sources, but
 # linked with the simulator-libkhepera (this build's coop-robot has the test double). Copied

@@ -1,6 +1,8 @@
 // What the simulator reads back from a robot's log: transitions and link counters.
 #include <gtest/gtest.h>
 
+#include <nlohmann/json.hpp>
+
 #include "coop/trial/realtime_trial.hpp"
 
 namespace {
@@ -49,10 +51,20 @@ TEST(RealtimeReport, CleanShutdownNeedsEveryRobotStoppedSafely) {
     b.safe_stop = true;
   }
   EXPECT_TRUE(r.clean_shutdown());
-  EXPECT_NE(coop::trial::realtime_report_json(r).find("\"clean_shutdown\": true"),
-            std::string::npos);
+  EXPECT_TRUE(nlohmann::json::parse(coop::trial::realtime_report_json(r))["clean_shutdown"]);
   r.robots[1].exit_code = 3;  // the watchdog
   EXPECT_FALSE(r.clean_shutdown());
+}
+
+TEST(RealtimeReport, JsonIsValidWithAQuotedCommandAndCarriesLostDatagrams) {
+  coop::trial::RealtimeReport r;
+  r.robot_command = "qemu-arm \"/robots/my \\ robot\"";
+  r.robots.resize(1);
+  r.robots[0].peers.lost = 7;
+  const nlohmann::json j = nlohmann::json::parse(coop::trial::realtime_report_json(r));
+  EXPECT_EQ(j["robot_command"], r.robot_command);
+  EXPECT_EQ(j["robots"][0]["peers"]["lost"], 7);
+  EXPECT_FALSE(j["clean_shutdown"]);
 }
 
 }  // namespace

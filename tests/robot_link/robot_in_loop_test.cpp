@@ -61,9 +61,10 @@ TEST(RobotInLoop, TheScenariosLinkFaultsReachTheRobots) {
   ASSERT_EQ(out.realtime.robots.size(), 2u);
   for (const auto& r : out.realtime.robots) {
     ASSERT_TRUE(r.peers.parsed);
-    // Peers send every tick (20 Hz): over 4 s, half of ~80 datagrams lost is far from zero.
-    EXPECT_GT(r.peers.lost, 10u) << r.log_file;
-    EXPECT_GT(r.peers.accepted, 10u) << r.log_file;
+    // Status flags go out on change and every 0.1 s: some 20 by the last status line, half of
+    // them lost (all kept, or all lost, has odds of about one in a million).
+    EXPECT_GT(r.peers.lost, 0u) << r.log_file;
+    EXPECT_GT(r.peers.accepted, 0u) << r.log_file;
   }
 }
 

@@ -7,6 +7,7 @@
 #include <iostream>
 
 #include "coop/observer/detector.hpp"
+#include "coop/platform/math.hpp"
 #include "coop/sim/geometry.hpp"
 #include "coop/sim/render/scene_renderer.hpp"
 #include "coop/sim/scenario_loader.hpp"
@@ -39,7 +40,7 @@ View look(const sim::Scenario& sc, SceneRenderer& r, observer::Detector& det, do
   const double y = 1.0;
   const double los = std::atan2(y - cam.position.y, x - cam.position.x);
   sim::WorldSnapshot s;
-  s.box.pose = sim::Pose2{x, y, los + off_deg * M_PI / 180};
+  s.box.pose = sim::Pose2{x, y, los + off_deg * coop::kPi / 180};
   s.goal = sc.goal.pose;
   for (const auto& rc : sc.robots) {
     sim::RobotSnapshot rs;

@@ -3,6 +3,7 @@
 
 #include <cmath>
 
+#include "coop/platform/math.hpp"
 #include "coop/sim/scenario_loader.hpp"
 #include "coop/trial/stop.hpp"
 #include "coop/trial/trial.hpp"
@@ -44,7 +45,7 @@ TEST(Stop, CentroidWithinPixels) {
 TEST(Stop, DockedOnTheCorrectSideOnly) {
   const sim::Scenario sc = sim::load_scenario("scenarios/exp_e.yaml");
   const double behind = 1.0 - sc.box.width_m / 2 - sc.robot_model.body_radius_m;
-  const double up = M_PI / 2;
+  const double up = coop::kPi / 2;
   EXPECT_TRUE(robot_docked_correct_side(sc, snapshot_with_robot(1.9, behind, up, true), 0));
   EXPECT_TRUE(robot_docked_correct_side(sc, snapshot_with_robot(1.6, behind, up + 0.4, true), 0));
   // Docked by its IR a few centimetres off the face, as REPOSITION leaves it: docked.
@@ -79,7 +80,7 @@ TEST(Stop, EachKindChecksItsCondition) {
   sc.experiment.stop.kind = sim::StopKind::kRobotDocked;
   EXPECT_FALSE(check_stop(sc, s, &near).stop);  // touching the goal does not end E
   const double behind = 1.0 - sc.box.width_m / 2 - sc.robot_model.body_radius_m;
-  EXPECT_TRUE(check_stop(sc, snapshot_with_robot(1.9, behind, M_PI / 2, true), nullptr).stop);
+  EXPECT_TRUE(check_stop(sc, snapshot_with_robot(1.9, behind, coop::kPi / 2, true), nullptr).stop);
 }
 
 }  // namespace

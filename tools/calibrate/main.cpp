@@ -19,6 +19,7 @@
 
 #include "coop/observer/calibration.hpp"
 #include "coop/observer/floor_mapper.hpp"
+#include "coop/platform/math.hpp"
 #include "coop_args.hpp"
 #include "coop_tool.hpp"
 
@@ -160,7 +161,7 @@ int run(const Args& a) {
     const std::vector<cv::Point2f> corners = find_chessboard(img, a.floor_pattern);
     if (corners.empty()) throw std::runtime_error(a.floor_image + ": no floor board found");
     const FloorBoard floor{ChessboardSpec{a.floor_pattern, a.floor_square}, a.origin,
-                           a.floor_yaw_deg * M_PI / 180.0, a.reversed};
+                           a.floor_yaw_deg * coop::kPi / 180.0, a.reversed};
     const int sign = solve_floor_pose(cal, corners, floor);
     const cv::Point3d c = FloorMapper(cal).camera_position();
     std::printf(

@@ -1,5 +1,6 @@
 #include "loop_parts.hpp"
 
+#include "coop/platform/math.hpp"
 #include "coop/trial/rng.hpp"
 #include "coop/trial/trial.hpp"
 #include "coop/trial/trial_metrics.hpp"
@@ -54,7 +55,8 @@ void fill_record_end(TrialRecord& rec, const sim::Scenario& sc,
   rec.longest_markers_invalid_s = frames.longest_invalid_s();
   rec.box_moved_m = std::hypot(end.box.pose.x - start_box.x, end.box.pose.y - start_box.y);
   rec.box_turned_deg =
-      std::abs(std::remainder(end.box.pose.theta - start_box.theta, 2 * M_PI)) * 180 / M_PI;
+      std::abs(std::remainder(end.box.pose.theta - start_box.theta, 2 * coop::kPi)) * 180 /
+      coop::kPi;
   const TrialMetrics metrics = compute_trial_metrics(sc, camera, trace, end_s, stop.stop);
   rec.observer = metrics.observer;
   rec.truth = metrics.truth;

@@ -8,6 +8,8 @@
 #include <stdexcept>
 #include <thread>
 
+#include <nlohmann/json.hpp>
+
 #include "coop/net/link.hpp"
 #include "coop/observer/detector.hpp"
 #include "coop/robot_link/processes.hpp"
@@ -532,36 +534,46 @@ LinkCounters parse_link_counters(const std::string& text) {
   return c;
 }
 
+namespace {
+
+nlohmann::json link_json(const LinkCounters& c) {
+  return {{"parsed", c.parsed},          {"received", c.received},
+          {"accepted", c.accepted},      {"malformed", c.malformed},
+          {"badkey", c.unauthenticated}, {"replayed", c.replayed},
+          {"ignored", c.ignored},        {"lost", c.lost}};
+}
+
+}  // namespace
+
 std::string realtime_report_json(const RealtimeReport& r) {
-  std::ostringstream o;
-  o.precision(6);
-  auto link = [&o](const LinkCounters& c) {
-    o << "{\"parsed\": " << (c.parsed ? "true" : "false") << ", \"received\": " << c.received
-      << ", \"accepted\": " << c.accepted << ", \"malformed\": " << c.malformed
-      << ", \"badkey\": " << c.unauthenticated << ", \"replayed\": " << c.replayed
-      << ", \"ignored\": " << c.ignored << "}";
-  };
-  o << "{\"robot_command\": \"" << r.robot_command << "\", \"scheduling\": \"" << r.scheduling
-    << "\", \"startup_s\": " << r.startup_s << ", \"wall_s\": " << r.wall_s
-    << ", \"sim_s\": " << r.sim_s << ", \"pace\": " << r.pace
-    << ", \"worst_lag_s\": " << r.worst_lag_s << ", \"mean_lag_s\": " << r.mean_lag_s
-    << ", \"slips\": " << r.slips << ", \"slipped_s\": " << r.slipped_s
-    << ", \"shutdown_s\": " << r.shutdown_s
-    << ", \"interrupted\": " << (r.interrupted ? "true" : "false")
-    << ", \"clean_shutdown\": " << (r.clean_shutdown() ? "true" : "false") << ", \"robots\": [";
-  for (std::size_t i = 0; i < r.robots.size(); ++i) {
-    const RobotProcessReport& b = r.robots[i];
-    o << (i ? ", " : "") << "{\"robot_id\": " << b.robot_id << ", \"exit_code\": " << b.exit_code
-      << ", \"safe_stop\": " << (b.safe_stop ? "true" : "false") << ", \"observer\": ";
-    link(b.observer);
-    o << ", \"peers\": ";
-    link(b.peers);
-    o << ", \"library\": {\"requests\": " << b.library.requests
-      << ", \"frames\": " << b.library.frames << ", \"i2c_errors\": " << b.library.i2c_errors
-      << ", \"bad_requests\": " << b.library.bad_requests << "}}";
-  }
-  o << "]}";
-  return o.str();
+  nlohmann::json robots = nlohmann::json::array();
+  for (const RobotProcessReport& b : r.robots)
+    robots.push_back({{"robot_id", b.robot_id},
+                      {"exit_code", b.exit_code},
+                      {"safe_stop", b.safe_stop},
+                      {"observer", link_json(b.observer)},
+                      {"peers", link_json(b.peers)},
+                      {"library",
+                       {{"requests", b.library.requests},
+                        {"frames", b.library.frames},
+                        {"i2c_errors", b.library.i2c_errors},
+                        {"bad_requests", b.library.bad_requests}}}});
+  const nlohmann::json j = {{"robot_command", r.robot_command},
+                            {"scheduling", r.scheduling},
+                            {"startup_s", r.startup_s},
+                            {"wall_s", r.wall_s},
+                            {"sim_s", r.sim_s},
+                            {"pace", r.pace},
+                            {"worst_lag_s", r.worst_lag_s},
+                            {"mean_lag_s", r.mean_lag_s},
+                            {"slips", r.slips},
+                            {"slipped_s", r.slipped_s},
+                            {"shutdown_s", r.shutdown_s},
+                            {"interrupted", r.interrupted},
+                            {"clean_shutdown", r.clean_shutdown()},
+                            {"robots", robots}};
+  // Replace, not throw, on bytes that are not UTF-8 (a robot command is a user's path).
+  return j.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
 }
 
 }  // namespace coop::trial
