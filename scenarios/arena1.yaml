@@ -43,8 +43,8 @@ overhead:
   position: {x_m: 1.829, y_m: -1.0, z_m: 2.90}
   look_at: {x_m: 1.829, y_m: 1.35, z_m: 0.0}
 
-# Every trial draws its own worn floor on top of the fixed one (SPEC §2: non-uniform friction,
-# bumps and pits where a Khepera gets stuck). Calibrated with Experiments A and B.
+# Every trial draws its own worn floor on top of the fixed one (docs/physics.md: non-uniform
+# friction, bumps and pits where a Khepera gets stuck). Calibrated with Experiments A and B.
 experiment:
   randomise:
     floor:

@@ -1,6 +1,6 @@
-# Experiment A (SPEC §6): box near the bottom edge, already aligned (its long side faces the
-# goal), goal about 10 ft straight ahead (3.00 m centre to centre: the goal must fit inside
-# the 3.353 m arena); stop when the box touches the goal. A used a low Δτ (more aligning).
+# Experiment A (docs/experiments.md): box near the bottom edge, already aligned (its long side faces
+# the goal), goal about 10 ft straight ahead (3.00 m centre to centre: the goal must fit inside the
+# 3.353 m arena); stop when the box touches the goal. A used a low Δτ (more aligning).
 extends: arena1.yaml
 
 box:

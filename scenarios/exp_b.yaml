@@ -1,5 +1,5 @@
-# Experiment B (SPEC §6): box in the bottom-right corner, not aligned (its axis is 45° off
-# the aligned direction), goal diagonally top-left, 3.66 m away; stop when the box centroid is
+# Experiment B (docs/experiments.md): box in the bottom-right corner, not aligned (its axis is 45°
+# off the aligned direction), goal diagonally top-left, 3.66 m away; stop when the box centroid is
 # within 160 px of the goal in the Observer's image, or when it touches the goal.
 extends: arena1.yaml
 

@@ -1,6 +1,6 @@
-# Experiment C (SPEC §6), Arena 2: box in the corner near the camera, not aligned (45°), goal
-# across the room at the far end; red cubes on the box's ends instead of patches; stop when
-# the box centroid is within 40 px of the goal in the Observer's image.
+# Experiment C (docs/experiments.md), Arena 2: box in the corner near the camera, not aligned (45°),
+# goal across the room at the far end; red cubes on the box's ends instead of patches; stop when the
+# box centroid is within 40 px of the goal in the Observer's image.
 extends: arena2.yaml
 
 box:

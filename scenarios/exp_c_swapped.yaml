@@ -1,5 +1,6 @@
-# Experiment C swapped (SPEC §6: "some trials swap box and goal"): the box in the far corner of
-# Arena 2, not aligned (45°), the goal at the camera's end; otherwise exactly Experiment C.
+# Experiment C swapped (docs/experiments.md: "some trials swap box and goal"): the box in the far
+# corner of Arena 2, not aligned (45°), the goal at the camera's end; otherwise exactly Experiment
+# C.
 extends: exp_c.yaml
 
 box:

@@ -1,5 +1,5 @@
-# Experiment D (SPEC §6): box pose (position and heading) and goal position drawn at random
-# for each trial, box in the lower part and goal in the upper part of Arena 1; stop as in B.
+# Experiment D (docs/experiments.md): box pose (position and heading) and goal position drawn at
+# random for each trial, box in the lower part and goal in the upper part of Arena 1; stop as in B.
 # The poses below are only the defaults the randomisation replaces.
 extends: arena1.yaml
 

@@ -1,4 +1,4 @@
-# Experiment E (SPEC §6): one robot at a random position and heading must find the box
+# Experiment E (docs/experiments.md): one robot at a random position and heading must find the box
 # (SEARCH, APPROACH, GO AROUND BOX) and dock on the side away from the goal; the Observer
 # tracks its top LED for the heading probe. Stop when it is docked on the correct side.
 extends: arena1.yaml

@@ -1,4 +1,5 @@
-# Parameter study (SPEC §6): Δτ = 20 px in Experiment A's setup (compare study_dtau40.yaml).
+# Parameter study (docs/experiments.md): Δτ = 20 px in Experiment A's setup (compare
+# study_dtau40.yaml).
 extends: exp_a.yaml
 
 behavior:

@@ -1,4 +1,5 @@
-# Parameter study (SPEC §6): Δτ = 40 px in Experiment A's setup (compare study_dtau20.yaml).
+# Parameter study (docs/experiments.md): Δτ = 40 px in Experiment A's setup (compare
+# study_dtau20.yaml).
 extends: exp_a.yaml
 
 behavior:

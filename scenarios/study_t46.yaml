@@ -1,5 +1,5 @@
-# Parameter study (SPEC §6): push-time limits T ∈ [4, 6] s in Arena 2 (Experiment C's setup;
-# compare study_t58.yaml).
+# Parameter study (docs/experiments.md): push-time limits T ∈ [4, 6] s in Arena 2 (Experiment C's
+# setup; compare study_t58.yaml).
 extends: exp_c.yaml
 
 behavior:
