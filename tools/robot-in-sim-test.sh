@@ -46,11 +46,21 @@ for f in "${stem}_trace.csv" "${stem}_transitions.csv" "${stem}_robots/realtime.
   [ -s "$f" ] || fail "$f missing"
 done
 rt=${stem}_robots/realtime.json
-grep -q '"clean_shutdown": true' "$rt" || fail "not every robot stopped safely with status 0"
-for link in observer peers; do
-  n=$(grep -o "\"$link\": {\"parsed\": true, \"received\": [0-9]*, \"accepted\": [1-9][0-9]*, \"malformed\": 0, \"badkey\": 0" "$rt" | wc -l)
-  [ "$n" -eq 2 ] || fail "$link link counters: want datagrams accepted, none malformed or bad-key, for both robots"
-done
+# Read as JSON (not by its spacing): a clean shutdown, and on both links of both robots datagrams
+# accepted with none malformed or bad-key.
+python3 - "$rt" <<'PY' || fail "realtime.json: $(cat "$rt")"
+import json, sys
+r = json.load(open(sys.argv[1]))
+if not r["clean_shutdown"]:
+    sys.exit("not every robot stopped safely with status 0")
+for robot in r["robots"]:
+    for link in ("observer", "peers"):
+        c = robot[link]
+        if not (c["parsed"] and c["accepted"] > 0 and c["malformed"] == 0 and c["badkey"] == 0):
+            sys.exit(f"robot {robot['robot_id']} {link} link counters: {c}")
+if len(r["robots"]) != 2:
+    sys.exit("want two robots")
+PY
 # The trial's files are a normal trial's: coop summarize reads them.
 "$host/tools/coop/coop" summarize "$tmp" >"$tmp/summarize.txt" 2>&1 || fail "coop summarize: $(cat "$tmp/summarize.txt")"
 grep -q '^| ci_robot_in_loop | 1 | 1 |' "$tmp/summary.md" || fail "summary.md does not count the success"
