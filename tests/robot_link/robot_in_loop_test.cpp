@@ -16,14 +16,20 @@ coop::sim::Scenario short_push(double seconds) {
       {coop::sim::parse_override("experiment.time_limit_s=" + std::to_string(seconds))});
 }
 
-TEST(RobotInLoop, TwoCoopRobotProcessesRunAndStopCleanly) {
-  coop::sim::testing::TempFiles files;
+// Two coop-robot processes on the simulator-libkhepera, their files in `files`.
+coop::trial::RealtimeOptions robots_on_sim(const coop::sim::testing::TempFiles& files) {
   coop::trial::RealtimeOptions o;
   o.robot_command = {COOP_ROBOT_ON_SIM};
   o.work_dir = files.path("robots");
   // The plumbing is under test, not the machine: ctest runs without coop's SCHED_RR, alongside
   // other tests, so a 0.2 s watchdog could fire on a busy machine.
   o.robot_watchdog_s = 2.0;
+  return o;
+}
+
+TEST(RobotInLoop, TwoCoopRobotProcessesRunAndStopCleanly) {
+  coop::sim::testing::TempFiles files;
+  const coop::trial::RealtimeOptions o = robots_on_sim(files);
   const auto out = coop::trial::run_realtime_trial(short_push(6.0), o,
                                                    coop::test_support::trial_render_context());
   const auto& rt = out.realtime;
@@ -50,10 +56,7 @@ TEST(RobotInLoop, TwoCoopRobotProcessesRunAndStopCleanly) {
 
 TEST(RobotInLoop, TheScenariosLinkFaultsReachTheRobots) {
   coop::sim::testing::TempFiles files;
-  coop::trial::RealtimeOptions o;
-  o.robot_command = {COOP_ROBOT_ON_SIM};
-  o.work_dir = files.path("robots");
-  o.robot_watchdog_s = 2.0;
+  const coop::trial::RealtimeOptions o = robots_on_sim(files);
   coop::sim::Scenario sc = short_push(4.0);
   sc.link.loss = 0.5;
   const auto out =
