@@ -64,19 +64,26 @@ inline long long parse_integer(const std::string& flag, const std::string& text,
   return n;
 }
 
+namespace detail {
+/// True if `text` is one finite number, the whole word.
+inline bool whole_number(const std::string& text, double* x) {
+  char* end = nullptr;
+  *x = std::strtod(text.c_str(), &end);
+  return !text.empty() && *end == '\0' && std::isfinite(*x);
+}
+}  // namespace detail
+
 /// Any finite number.
 inline double parse_number(const std::string& flag, const std::string& text) {
-  char* end = nullptr;
-  const double x = std::strtod(text.c_str(), &end);
-  if (text.empty() || *end != '\0' || !std::isfinite(x))
+  double x = 0.0;
+  if (!detail::whole_number(text, &x))
     throw UsageError(flag + ": expected a number, got '" + text + "'");
   return x;
 }
 
 inline double parse_positive(const std::string& flag, const std::string& text) {
-  char* end = nullptr;
-  const double x = std::strtod(text.c_str(), &end);
-  if (text.empty() || *end != '\0' || !(x > 0.0) || !std::isfinite(x))
+  double x = 0.0;
+  if (!detail::whole_number(text, &x) || !(x > 0.0))
     throw UsageError(flag + ": expected a positive number, got '" + text + "'");
   return x;
 }
