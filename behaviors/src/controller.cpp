@@ -138,6 +138,9 @@ double Controller::command_left_mps() const {
 double Controller::command_right_mps() const {
   return impl_->context.right_mps();
 }
+int Controller::pushes() const {
+  return impl_->context.pushes;
+}
 int Controller::peer_flags_expired() const {
   return impl_->peer_flags_expired;
 }
@@ -169,7 +172,7 @@ void Controller::Impl::tick(double now_s, Robot& robot) {
   }
 
   if (robot.wheels) robot.wheels->set_speeds(context.left_mps(), context.right_mps());
-  if (robot.peers) robot.peers->publish(context.status());
+  if (robot.peers) robot.peers->publish(context.status(), context.own_vote());
 }
 
 void Controller::Impl::sense(double now_s, Robot& robot) {
@@ -215,6 +218,7 @@ void Controller::Impl::expire_stale_peers(double now_s, std::vector<PeerStatus>&
       continue;
     }
     p.status = Status::kInactive;
+    p.votes = 0;
     if (known == stale_peers.end()) {
       stale_peers.push_back(p.robot_id);
       ++peer_flags_expired;
@@ -320,6 +324,24 @@ bool StateContext::all_peers(Status status) const {
     if (p.status != status) return false;
   }
   return true;
+}
+
+int StateContext::waiting_votes() const {
+  int votes = status_ == Status::kWaiting ? 1 : 0;
+  for (const PeerStatus& p : senses_.peers) {
+    if (p.status == Status::kWaiting) ++votes;
+  }
+  return votes;
+}
+
+bool StateContext::push_vote_carried() const {
+  const int k = params_.push_vote_k;
+  if (k == 0) return all_peers(Status::kWaiting);
+  if (waiting_votes() >= k) return true;
+  for (const PeerStatus& p : senses_.peers) {
+    if (p.status == Status::kWaiting && p.votes >= k) return true;
+  }
+  return false;
 }
 
 bool StateContext::lower_id_peer_active() const {

@@ -244,6 +244,7 @@ Next AlignBox::square_up(StateContext& c, double now_s) {
 }
 
 void AlignBox::start_push(StateContext& c, double now_s) {
+  ++c.pushes;
   c.drive(c.params().push_speed_mps, c.params().push_speed_mps);
   step_ = Step::kPush;
   push_end_s_ = now_s + c.params().align_push_s;
@@ -311,8 +312,9 @@ Next CooperativePush::wait(StateContext& c, double now_s) {
   c.drive(0.0, 0.0);
   c.set_status(Status::kWaiting);
   // Start check first: a peer that started a tick earlier moves the box a little.
-  if (c.all_peers(Status::kWaiting) && box.valid) {
+  if (c.push_vote_carried() && box.valid) {
     saved_ = box;
+    ++c.pushes;
     last_push_s_ = push_duration_s(p, box.d1_px, box.d2_px);
     c.drive(p.push_speed_mps, p.push_speed_mps);
     step_ = Step::kPush;

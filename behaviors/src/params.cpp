@@ -85,6 +85,8 @@ const BehaviorParamInfo kTable[] = {
     COOP_REAL(go_around_arc_fraction, 0.0, 1.0,
               "go-around side lost: right wheel, fraction of its speed"),
     COOP_REAL(peer_max_age_s, 0.05, 600.0, "a peer flag older than this counts as INACTIVE, s"),
+    COOP_INT(push_vote_k, 0, 20,
+             "push when this many robots (self included) are WAITING; 0: all peers WAITING"),
 };
 
 #undef COOP_REAL

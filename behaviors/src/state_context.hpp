@@ -82,6 +82,8 @@ class StateContext {
 
   /// BACKOFFs in a row since the robot last docked.
   int backoff_streak = 0;
+  /// Pushes started (COOPERATIVE PUSH and ALIGN BOX).
+  int pushes = 0;
   WrongEndMemory wrong_end;
 
   // Questions on this tick's readings.
@@ -100,6 +102,17 @@ class StateContext {
   bool any_peer(Status status) const;
   bool all_peers(Status status) const;
   bool lower_id_peer_active() const;
+  /// WAITING robots we count, ourselves included when our own flag is WAITING (stale peers
+  /// read INACTIVE and do not count).
+  int waiting_votes() const;
+  /// Our vote to publish: waiting_votes() while we are WAITING, else 0 (a robot that leaves
+  /// WAITING releases its vote); always 0 with push_vote_k 0, where nobody reads it.
+  int own_vote() const {
+    return params_.push_vote_k > 0 && status_ == Status::kWaiting ? waiting_votes() : 0;
+  }
+  /// The push vote carries (we are WAITING): push_vote_k 0, every peer heard is WAITING; else
+  /// k robots WAITING by our count, or a WAITING peer that counted k (it pushes already: join).
+  bool push_vote_carried() const;
 
  private:
   const BehaviorParams& params_;

@@ -7,6 +7,8 @@
 #include <fstream>
 #include <limits>
 
+#include "old_datagram.hpp"
+
 namespace coop {
 namespace net {
 namespace {
@@ -71,13 +73,46 @@ TEST(Datagram, StatusRoundTrip) {
     m.sender_id = 3;
     m.seq = 9;
     m.status = s;
+    m.votes = static_cast<std::uint8_t>(2 + static_cast<int>(s));
     const auto bytes = encode(m, test_key(1));
-    EXPECT_EQ(bytes.size(), kHeaderBytes + 1 + kMacBytes);
+    EXPECT_EQ(bytes.size(), kHeaderBytes + 2 + kMacBytes);  // flag, vote
     Message out;
     ASSERT_EQ(decode(bytes.data(), bytes.size(), test_key(1), &out), DecodeResult::kOk);
     EXPECT_EQ(out.status, s);
+    EXPECT_EQ(out.votes, m.votes);
+    EXPECT_EQ(out.version, kVersion);
     EXPECT_EQ(out.sender_id, 3);
   }
+}
+
+TEST(Datagram, AnOldVersionPeerIsRejectedByName) {
+  Message m;
+  m.type = PayloadType::kStatus;
+  m.sender_id = 3;
+  m.status = Status::kWaiting;
+  const auto old = version_1_status(m, test_key(1));
+  Message out;
+  ASSERT_EQ(decode(old.data(), old.size(), test_key(1), &out), DecodeResult::kWrongVersion);
+  EXPECT_EQ(out.version, 1);
+  EXPECT_EQ(out.sender_id, 3);
+  const std::string why = wrong_version_message(out);
+  EXPECT_NE(why.find("version 1 from sender 3"), std::string::npos) << why;
+  EXPECT_NE(why.find("reads version 2"), std::string::npos) << why;
+  // Signed with another key it is just unauthenticated: a stranger cannot claim a version.
+  EXPECT_EQ(decode(old.data(), old.size(), test_key(2), &out), DecodeResult::kUnauthenticated);
+}
+
+TEST(Datagram, AStatusWithoutItsVoteIsMalformed) {
+  Message m;
+  m.type = PayloadType::kStatus;
+  auto bytes = version_1_status(m, test_key(1));
+  bytes[4] = kVersion;  // a version-2 header on a version-1 payload (re-signed below)
+  bytes.resize(kHeaderBytes + 1);
+  std::uint8_t mac[kMacBytes];
+  crypto_auth_hmacsha256(mac, bytes.data(), bytes.size(), test_key(1).bytes.data());
+  bytes.insert(bytes.end(), mac, mac + kMacBytes);
+  Message out;
+  EXPECT_EQ(decode(bytes.data(), bytes.size(), test_key(1), &out), DecodeResult::kMalformed);
 }
 
 TEST(Datagram, LayoutIsLittleEndianByteByByte) {
@@ -131,15 +166,15 @@ TEST(Datagram, WrongKeyAndTamperingAreUnauthenticated) {
   }
 }
 
-TEST(Datagram, BadMagicOrVersionIsMalformed) {
+TEST(Datagram, BadMagicIsMalformedAndAnAlteredVersionUnauthenticated) {
   auto bytes = encode(observer_message(), test_key(7));
   Message out;
   auto bad = bytes;
   bad[0] = 'X';
   EXPECT_EQ(decode(bad.data(), bad.size(), test_key(7), &out), DecodeResult::kMalformed);
   bad = bytes;
-  bad[4] = 2;
-  EXPECT_EQ(decode(bad.data(), bad.size(), test_key(7), &out), DecodeResult::kMalformed);
+  bad[4] = 1;  // the HMAC covers the version byte
+  EXPECT_EQ(decode(bad.data(), bad.size(), test_key(7), &out), DecodeResult::kUnauthenticated);
 }
 
 TEST(Datagram, AuthenticPayloadNonsenseIsMalformed) {

@@ -35,8 +35,8 @@ TEST(FaultyChannel, LossIsSeededAndNearItsRate) {
 TEST(FaultyChannel, DuplicationReorderingAndDelay) {
   LinkFaults dup;
   dup.duplicate = 1.0;
-  EXPECT_EQ(deliveries(dup, 1, 10), (std::vector<int>{0, 0, 1, 1, 2, 2, 3, 3, 4, 4, 5, 5, 6, 6, 7,
-                                                      7, 8, 8, 9, 9}));
+  EXPECT_EQ(deliveries(dup, 1, 10),
+            (std::vector<int>{0, 0, 1, 1, 2, 2, 3, 3, 4, 4, 5, 5, 6, 6, 7, 7, 8, 8, 9, 9}));
   // Every datagram held back 0.025 s: each arrives after the next two were sent, in order.
   LinkFaults late;
   late.delay_s = 0.025;
@@ -122,7 +122,7 @@ TEST(NetFaults, PeerFlagsGetThroughHalfTheDatagramsLost) {
   Status heard = Status::kInactive;
   double heard_at = -1.0;
   for (int tick = 0; tick < 40; ++tick, now_s += 0.05) {
-    a.publish(Status::kWaiting);  // every control tick, as the controller does
+    a.publish(Status::kWaiting, 0);  // every control tick, as the controller does
     ASSERT_TRUE(received(b, a.sent()));
     const auto peers = b.peers();
     if (!peers.empty() && peers[0].status == Status::kWaiting && heard_at < 0) {

@@ -8,6 +8,8 @@
 #include <cmath>
 #include <thread>
 
+#include "old_datagram.hpp"
+
 namespace coop {
 namespace net {
 namespace {
@@ -221,21 +223,61 @@ TEST(NetPeerLink, StatusFlowsBothWaysAndHeartbeats) {
   NetPeerLink b(loopback(), {}, key_a(), 2, clock.fn(), 0.1);
   a.add_peer(b.local_endpoint());
   b.add_peer(a.local_endpoint());
-  a.publish(Status::kWaiting);
-  b.publish(Status::kActive);
+  a.publish(Status::kWaiting, 0);
+  b.publish(Status::kActive, 0);
   ASSERT_TRUE(eventually([&] { return b.peers().size() == 1 && a.peers().size() == 1; }));
   EXPECT_EQ(b.peers()[0].robot_id, 1);
   EXPECT_EQ(b.peers()[0].status, Status::kWaiting);
   EXPECT_EQ(a.peers()[0].status, Status::kActive);
   EXPECT_EQ(a.peers()[0].stamp_s, clock.now_s);
 
-  a.publish(Status::kWaiting);  // unchanged, within the heartbeat: not resent
+  a.publish(Status::kWaiting, 0);  // unchanged, within the heartbeat: not resent
   clock.now_s += 0.15;
-  a.publish(Status::kWaiting);  // heartbeat due
+  a.publish(Status::kWaiting, 0);  // heartbeat due
   ASSERT_TRUE(eventually([&] { return b.peers()[0].stamp_s == clock.now_s; }));
   EXPECT_EQ(b.stats().accepted, 2u);
-  a.publish(Status::kActive);  // a change goes out at once
+  a.publish(Status::kActive, 0);  // a change goes out at once
   ASSERT_TRUE(eventually([&] { return b.peers()[0].status == Status::kActive; }));
+}
+
+TEST(NetPeerLink, TheVoteTravelsWithTheFlagAndAChangedVoteGoesOutAtOnce) {
+  FakeClock clock;
+  NetPeerLink a(loopback(), {}, key_a(), 1, clock.fn(), 0.1);
+  NetPeerLink b(loopback(), {}, key_a(), 2, clock.fn(), 0.1);
+  a.add_peer(b.local_endpoint());
+  a.publish(Status::kWaiting, 2);
+  ASSERT_TRUE(eventually([&] { return b.peers().size() == 1; }));
+  EXPECT_EQ(b.peers()[0].status, Status::kWaiting);
+  EXPECT_EQ(b.peers()[0].votes, 2);
+  a.publish(Status::kWaiting, 3);  // same flag, within the heartbeat, but a new count
+  ASSERT_TRUE(eventually([&] { return b.peers()[0].votes == 3; }));
+  a.publish(Status::kInactive, 0);  // leaving WAITING releases the vote
+  ASSERT_TRUE(eventually([&] { return b.peers()[0].status == Status::kInactive; }));
+  EXPECT_EQ(b.peers()[0].votes, 0);
+  EXPECT_EQ(b.stats().accepted, 3u);
+}
+
+TEST(NetPeerLink, AnOldVersionPeerIsRejectedWithAClearMessage) {
+  FakeClock clock;
+  NetPeerLink link(loopback(), {}, key_a(), 1, clock.fn());
+  UdpSocket old_peer(loopback());
+  Message m;
+  m.type = PayloadType::kStatus;
+  m.sender_id = 7;
+  m.session = 1;
+  m.seq = 1;
+  m.status = Status::kWaiting;
+  const auto bytes = version_1_status(m, key_a());
+  ASSERT_TRUE(old_peer.send_to(link.local_endpoint(), bytes.data(), bytes.size()));
+  ASSERT_TRUE(eventually([&] {
+    link.poll();
+    return link.stats().received == 1;
+  }));
+  EXPECT_TRUE(link.peers().empty());  // never taken for a WAITING peer
+  EXPECT_EQ(link.stats().wrong_version, 1u);
+  EXPECT_EQ(link.stats().dropped(), 1u);
+  EXPECT_NE(link.stats().wrong_version_message.find("version 1 from sender 7"), std::string::npos)
+      << link.stats().wrong_version_message;
 }
 
 TEST(NetPeerLink, AnyNumberOfPeersAndOwnEchoIgnored) {
@@ -277,7 +319,7 @@ TEST(LoopbackNetwork, WiresPublisherFeedsAndPeers) {
   FakeClock clock;
   LoopbackNetwork net({0, 1}, clock.fn());
   net.publisher().publish(frame(5, clock.now_s));
-  net.peer_link(0).publish(Status::kWaiting);
+  net.peer_link(0).publish(Status::kWaiting, 0);
   ASSERT_TRUE(eventually([&] {
     return net.observer_feed(0).latest().seq == 5 && net.observer_feed(1).latest().seq == 5 &&
            net.peer_link(1).peers().size() == 1;

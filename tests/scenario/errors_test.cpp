@@ -102,6 +102,9 @@ TEST(ScenarioErrors, OutOfRange) {
   // The behaviour table's own bounds.
   expect_text_error("behavior:\n  d1d2_threshold_px: 0\n", 2, "behavior.d1d2_threshold_px",
                     "out of range");
+  // A vote that needs more WAITING robots than the scenario has (here none).
+  expect_text_error("behavior:\n  push_vote_k: 3\n", 2, "behavior.push_vote_k",
+                    "but the scenario has 0: COOPERATIVE PUSH would never start");
   // Cross-field: T_min > T_max, reported at the behavior map.
   expect_text_error("behavior:\n  push_min_s: 7\n  push_max_s: 5\n", 2, "behavior",
                     "push_min_s must not exceed push_max_s");

@@ -20,13 +20,35 @@ double distance(const Pose2& a, const Pose2& b) {
 
 TEST(ShippedScenarios, EveryFileLoads) {
   int count = 0;
-  for (const auto& entry : std::filesystem::directory_iterator("scenarios")) {
+  for (const auto& entry : std::filesystem::recursive_directory_iterator("scenarios")) {
     if (entry.path().extension() != ".yaml") continue;
     SCOPED_TRACE(entry.path().string());
     EXPECT_NO_THROW(load_scenario(entry.path().string()));
     ++count;
   }
-  EXPECT_GE(count, 12);
+  EXPECT_GE(count, 18);  // with scenarios/future/
+}
+
+// The vote scenarios (docs/future-work.md): one longer box for every robot count, docked along
+// the face away from the goal, and every robot seen by its own LED colour.
+TEST(ShippedScenarios, VoteScenariosShareTheBoxAndNameEveryRobotsColour) {
+  for (const char* exp : {"a", "b"}) {
+    for (int n = 2; n <= 4; ++n) {
+      const std::string file =
+          std::string("scenarios/future/vote_") + exp + "_n" + std::to_string(n) + ".yaml";
+      SCOPED_TRACE(file);
+      const Scenario s = load_scenario(file);
+      EXPECT_EQ(s.robots.size(), static_cast<std::size_t>(n));
+      EXPECT_DOUBLE_EQ(s.box.length_m, 1.257);
+      EXPECT_TRUE(s.experiment.randomise.dock_robots_behind_box);
+      for (const RobotConfig& r : s.robots) {
+        const auto& colours = s.observer.robot_colours;
+        EXPECT_TRUE(std::any_of(colours.begin(), colours.end(),
+                                [&](const auto& c) { return c.first == r.id; }))
+            << "robot " << r.id;
+      }
+    }
+  }
 }
 
 // The whole floor of each arena is in the Observer's image (a 9 × 9 grid, with a margin).

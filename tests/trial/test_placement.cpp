@@ -64,6 +64,30 @@ TEST(Placement, HundredDrawsAreCollisionFreeAndInsideTheRanges) {
   }
 }
 
+// N robots dock evenly along the face away from the goal: the outer two where two robots
+// stand (kDockEndFraction of the length from the centre), equal gaps between neighbours.
+TEST(Placement, NRobotsDockEvenlyAlongTheFace) {
+  for (const char* file : {"scenarios/future/vote_a_n4.yaml", "scenarios/future/vote_b_n3.yaml"}) {
+    SCOPED_TRACE(file);
+    const sim::Scenario sc = sim::load_scenario(file);
+    const int n = static_cast<int>(sc.robots.size());
+    const Placement p = draw_placement(sc, sc.experiment.seed);
+    ASSERT_EQ(p.robots.size(), static_cast<std::size_t>(n));
+    EXPECT_EQ(placement_conflict(sc, p), "");
+    const double gap = 2.0 * kDockEndFraction * sc.box.length_m / (n - 1);
+    EXPECT_GT(gap, 2.0 * sc.robot_model.body_radius_m);  // neighbours do not touch
+    const sim::Vec2 n_away = away_from_goal_normal(p.box, p.goal);
+    for (int k = 0; k < n; ++k) {
+      const sim::Pose2& r = p.robots[static_cast<std::size_t>(k)];
+      const double along =
+          (r.x - p.box.x) * std::cos(p.box.theta) + (r.y - p.box.y) * std::sin(p.box.theta);
+      EXPECT_NEAR(along, -kDockEndFraction * sc.box.length_m + k * gap, 1e-9) << "robot " << k;
+      const double side = (r.x - p.box.x) * n_away.x + (r.y - p.box.y) * n_away.y;
+      EXPECT_NEAR(side, sc.box.width_m / 2 + sc.robot_model.body_radius_m + kDockGapM, 1e-9);
+    }
+  }
+}
+
 TEST(Placement, ConflictsAreNamed) {
   const sim::Scenario sc = random_d();
   Placement p = draw_placement(sc, 1);

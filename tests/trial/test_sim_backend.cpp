@@ -2,8 +2,8 @@
 // rate, the in-process status board.
 #include <gtest/gtest.h>
 
-#include "coop/platform_sim/backend.hpp"
 #include "coop/platform/units.hpp"
+#include "coop/platform_sim/backend.hpp"
 #include "coop/sim/scenario_loader.hpp"
 
 namespace coop::platform_sim {
@@ -68,9 +68,9 @@ TEST(StatusBoard, EveryRobotSeesEveryOtherRobot) {
   sim::World world(sc, 1);
   StatusBoard board;
   SimPeerLink l0(board, world, 0), l1(board, world, 1), l2(board, world, 2);
-  l0.publish(Status::kWaiting);
+  l0.publish(Status::kWaiting, 0);
   world.step();
-  l2.publish(Status::kActive);
+  l2.publish(Status::kActive, 0);
   const auto seen = l1.peers();
   ASSERT_EQ(seen.size(), 2u);
   EXPECT_EQ(seen[0].robot_id, 0);

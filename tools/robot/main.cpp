@@ -4,6 +4,7 @@
 // and ticks coop::Controller at tick_hz with the monotonic clock until SIGINT/SIGTERM,
 // duration_s, or the watchdog. Transitions go to the log file as they happen.
 #include <chrono>
+#include <cstdint>
 #include <cstdio>
 #include <cstring>
 #include <fstream>
@@ -84,6 +85,13 @@ std::string describe(const coop::net::LinkStats& s) {
   return o.str();
 }
 
+void report_wrong_version(const char* link, const coop::net::LinkStats& s, std::uint64_t& reported,
+                          double now_s, Log& log) {
+  if (s.wrong_version == reported) return;
+  reported = s.wrong_version;
+  log.line(now_s, link + s.wrong_version_message);
+}
+
 // Logs when the camera's newest frame gets older than a stalled read allows, and when it
 // recovers (kb_frameRead takes three frame periods: see KheperaRobot::camera_stall_age_s).
 bool report_camera(coop::khepera::KheperaRobot& robot, double now_s, bool was_stalled, Log& log) {
@@ -134,6 +142,7 @@ int run(const coop::RobotFile& rf) {
   const double period_s = 1.0 / rf.tick_hz;
   std::size_t logged = 0;
   double next_report_s = 0.0;
+  std::uint64_t wrong_versions[2] = {0, 0};  // peers, Observer: counts already reported
   robot.control_tick(clock());
   robot.start_watchdog_thread();
   const auto t0 = std::chrono::steady_clock::now();
@@ -166,6 +175,9 @@ int run(const coop::RobotFile& rf) {
                                       to_string(tr[logged].to) + " (" + tr[logged].stimulus + ")");
     }
     if (now_s >= next_report_s) {
+      // An out-of-date peer or Observer: its datagrams are dropped; said once per report.
+      report_wrong_version("peers: ", link.stats(), wrong_versions[0], now_s, log);
+      report_wrong_version("observer: ", feed.stats(), wrong_versions[1], now_s, log);
       std::ostringstream r;
       r << "state " << to_string(controller.state()) << " status " << to_string(controller.status())
         << " observer age " << net::observer_age_s(feed.latest(), now_s) << " s ["

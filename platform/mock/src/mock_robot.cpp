@@ -75,11 +75,12 @@ void MockRobot::set_observer(const ObserverPoints& points) {
   if (kinematic_) put_marker();
 }
 
-void MockRobot::set_peer(int robot_id, Status status, double stamp_s) {
+void MockRobot::set_peer(int robot_id, Status status, double stamp_s, int votes) {
   for (PeerStatus& p : peers_) {
     if (p.robot_id == robot_id) {
       p.status = status;
       p.stamp_s = stamp_s;
+      p.votes = votes;
       return;
     }
   }
@@ -87,6 +88,7 @@ void MockRobot::set_peer(int robot_id, Status status, double stamp_s) {
   p.robot_id = robot_id;
   p.status = status;
   p.stamp_s = stamp_s;
+  p.votes = votes;
   peers_.push_back(p);
 }
 
@@ -148,8 +150,9 @@ ObserverPoints MockRobot::ObserverImpl::latest() {
   return owner->observer_;
 }
 
-void MockRobot::PeersImpl::publish(Status own) {
+void MockRobot::PeersImpl::publish(Status own, int votes) {
   owner->published_.push_back(own);
+  owner->last_votes_ = votes;
 }
 
 std::vector<PeerStatus> MockRobot::PeersImpl::peers() {
@@ -157,8 +160,8 @@ std::vector<PeerStatus> MockRobot::PeersImpl::peers() {
 }
 
 void link_peers(MockRobot& a, MockRobot& b, double now_s) {
-  a.set_peer(b.id(), b.last_status(), now_s);
-  b.set_peer(a.id(), a.last_status(), now_s);
+  a.set_peer(b.id(), b.last_status(), now_s, b.last_votes());
+  b.set_peer(a.id(), a.last_status(), now_s, a.last_votes());
 }
 
 ImageRgb solid_frame(int width_px, int height_px, Rgb8 colour) {

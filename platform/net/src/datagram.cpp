@@ -91,6 +91,7 @@ bool read_point(Reader& r, PixelPoint* p) {
 void write_payload(Writer& w, const Message& m) {
   if (m.type == PayloadType::kStatus) {
     w.u8(static_cast<std::uint8_t>(m.status));
+    w.u8(m.votes);
     return;
   }
   w.u32(m.capture_age_us);
@@ -110,7 +111,8 @@ bool read_payload(Reader& r, Message* m) {
     const std::uint8_t s = r.u8();
     if (!r.ok() || s > static_cast<std::uint8_t>(Status::kActive)) return false;
     m->status = static_cast<Status>(s);
-    return r.left() == 0;
+    m->votes = r.u8();
+    return r.ok() && r.left() == 0;
   }
   m->capture_age_us = r.u32();
   m->points.seq = r.u32();
@@ -213,7 +215,7 @@ DecodeResult decode(const std::uint8_t* data, std::size_t size, const Key& key, 
   m.seq = header.u32();
   m.send_time_us = static_cast<std::int64_t>(header.u64());
   const std::uint16_t payload = header.u16();
-  if (magic != kMagic || version != kVersion || kHeaderBytes + payload + kMacBytes != size) {
+  if (magic != kMagic || kHeaderBytes + payload + kMacBytes != size) {
     return DecodeResult::kMalformed;
   }
   // Authenticate before looking at the payload (constant-time compare in libsodium).
@@ -221,6 +223,12 @@ DecodeResult decode(const std::uint8_t* data, std::size_t size, const Key& key, 
   if (crypto_auth_hmacsha256_verify(data + kHeaderBytes + payload, data, kHeaderBytes + payload,
                                     key.bytes.data()) != 0) {
     return DecodeResult::kUnauthenticated;
+  }
+  m.version = version;
+  if (version != kVersion) {
+    m.type = static_cast<PayloadType>(type);
+    *out = m;
+    return DecodeResult::kWrongVersion;
   }
   if (type != static_cast<std::uint8_t>(PayloadType::kObserverPoints) &&
       type != static_cast<std::uint8_t>(PayloadType::kStatus)) {
@@ -231,6 +239,14 @@ DecodeResult decode(const std::uint8_t* data, std::size_t size, const Key& key, 
   if (!read_payload(body, &m)) return DecodeResult::kMalformed;
   *out = m;
   return DecodeResult::kOk;
+}
+
+std::string wrong_version_message(const Message& header) {
+  return "datagram version " + std::to_string(header.version) + " from sender " +
+         std::to_string(header.sender_id) + " rejected: this build reads version " +
+         std::to_string(kVersion) +
+         " only (version 2 added the push vote to the status flag); run the same build on every "
+         "robot and the Observer";
 }
 
 }  // namespace net

@@ -35,6 +35,9 @@ void handle(const Datagram& d, const Key& key, ReplayFilter& filter, LinkStats& 
     ++stats.malformed;
   } else if (r == DecodeResult::kUnauthenticated) {
     ++stats.unauthenticated;
+  } else if (r == DecodeResult::kWrongVersion) {
+    ++stats.wrong_version;
+    stats.wrong_version_message = wrong_version_message(m);
   } else if (m.type != wanted || static_cast<int>(m.sender_id) == own_id) {
     ++stats.ignored;
   } else if (!filter.accept(m.sender_id, m.session, m.seq, now_s)) {
@@ -167,9 +170,10 @@ NetPeerLink::NetPeerLink(const Endpoint& bind, std::vector<Endpoint> peers, cons
   if (own_id < 0 || own_id > 0xFFFF) throw std::invalid_argument("robot id must be 0–65535");
 }
 
-void NetPeerLink::publish(Status own) {
+void NetPeerLink::publish(Status own, int votes) {
   const double now_s = clock_();
-  if (sent_once_ && own == last_sent_ && now_s - last_send_s_ < heartbeat_s_) return;
+  const bool same = own == last_sent_ && votes == last_votes_;
+  if (sent_once_ && same && now_s - last_send_s_ < heartbeat_s_) return;
   Message m;
   m.type = PayloadType::kStatus;
   m.sender_id = static_cast<std::uint16_t>(own_id_);
@@ -177,6 +181,7 @@ void NetPeerLink::publish(Status own) {
   m.seq = ++seq_;
   m.send_time_us = to_us(now_s);
   m.status = own;
+  m.votes = static_cast<std::uint8_t>(std::max(0, std::min(votes, 255)));
   const std::vector<std::uint8_t> bytes = encode(m, key_);
   for (const Endpoint& to : peers_) {
     socket_.send_to(to, bytes.data(), bytes.size());
@@ -184,6 +189,7 @@ void NetPeerLink::publish(Status own) {
   }
   sent_once_ = true;
   last_sent_ = own;
+  last_votes_ = votes;
   last_send_s_ = now_s;
 }
 
@@ -195,6 +201,7 @@ void NetPeerLink::poll() {
           p.robot_id = m.sender_id;
           p.status = m.status;
           p.stamp_s = now_s;
+          p.votes = m.votes;
           heard_[p.robot_id] = p;
         });
 }

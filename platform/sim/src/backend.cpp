@@ -44,7 +44,7 @@ const ImageRgb& SimCamera::latest() {
   return frame_;
 }
 
-void StatusBoard::publish(int robot_id, Status status, double now_s) {
+void StatusBoard::publish(int robot_id, Status status, int votes, double now_s) {
   auto it = std::lower_bound(entries_.begin(), entries_.end(), robot_id,
                              [](const PeerStatus& p, int id) { return p.robot_id < id; });
   if (it == entries_.end() || it->robot_id != robot_id) {
@@ -52,6 +52,7 @@ void StatusBoard::publish(int robot_id, Status status, double now_s) {
     it->robot_id = robot_id;
   }
   it->status = status;
+  it->votes = votes;
   it->stamp_s = now_s;
 }
 
@@ -63,8 +64,8 @@ std::vector<PeerStatus> StatusBoard::peers_of(int robot_id) const {
   return out;
 }
 
-void SimPeerLink::publish(Status own) {
-  board_.publish(id_, own, world_.time_s());
+void SimPeerLink::publish(Status own, int votes) {
+  board_.publish(id_, own, votes, world_.time_s());
 }
 
 std::vector<PeerStatus> SimPeerLink::peers() {

@@ -43,8 +43,8 @@ LinkCounts FaultyPeerNetwork::counters(int robot_id) const {
   return c;
 }
 
-void FaultyPeerNetwork::Link::publish(Status own) {
-  const Flag flag{id_, own, ++seq_};
+void FaultyPeerNetwork::Link::publish(Status own, int votes) {
+  const Flag flag{id_, own, ++seq_, votes};
   for (auto& [id, peer] : net_.links_) {
     if (id == id_) continue;
     peer->inbox_.push(flag, net_.world_.time_s());
@@ -62,7 +62,7 @@ std::vector<PeerStatus> FaultyPeerNetwork::Link::peers() {
     }
     ++counters_.received;
     // Stamped with the receive time, as the UDP link does: the age says how long it was silent.
-    heard_[f.sender] = {f.seq, PeerStatus{f.sender, f.status, now_s}};
+    heard_[f.sender] = {f.seq, PeerStatus{f.sender, f.status, now_s, f.votes}};
   });
   std::vector<PeerStatus> out;
   for (const auto& [id, entry] : heard_) out.push_back(entry.second);

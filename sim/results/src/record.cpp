@@ -122,6 +122,7 @@ void for_each_field(Record& r, Visit&& f) {
     link_fields(r.observer_link, "observer_link", f);
     link_fields(r.peer_link, "peer_link", f);
   }
+  if (r.pushes_counted) f(json_only("pushes"), r.pushes);
 }
 
 std::string field_name(const Field& f) {
@@ -391,6 +392,7 @@ TrialRecord record_from_json(const std::string& line, const std::string& where) 
   TrialRecord r;
   try {
     r.links_counted = j.contains("observer_link");
+    r.pushes_counted = j.contains("pushes");
     for_each_field(r, JsonReader{j});
   } catch (const std::exception& e) {
     throw std::runtime_error(where + ": bad trial record: " + e.what());

@@ -195,6 +195,12 @@ struct Checker {
                           std::to_string(kMaxRobots) +
                           " (each polls every peer, and the Observer tells them apart by colour)");
     }
+    const int k = s.behavior.push_vote_k;
+    if (k > static_cast<int>(s.robots.size())) {
+      error("behavior.push_vote_k", std::to_string(k) + " WAITING robots needed to push, but the " +
+                                        "scenario has " + std::to_string(s.robots.size()) +
+                                        ": COOPERATIVE PUSH would never start");
+    }
   }
 
   void intrinsics() const {

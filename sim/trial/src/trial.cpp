@@ -176,7 +176,9 @@ struct Trial::Impl {
         rec.transitions_total++;
       }
       out.eye_frames += static_cast<int>(robots[i]->camera().frames_rendered());
+      rec.pushes += controllers[i].pushes();
     }
+    rec.pushes_counted = sc.behavior.push_vote_k > 0;
     if (total > 0)
       for (double& s : rec.time_share) s /= total;
   }

@@ -73,6 +73,8 @@ class Controller {
   /// The wheel command of the last tick, m/s.
   double command_left_mps() const;
   double command_right_mps() const;
+  /// Pushes started so far, COOPERATIVE PUSH and ALIGN BOX together.
+  int pushes() const;
   /// Times a peer's flag went stale (older than peer_max_age_s) and was taken as INACTIVE.
   int peer_flags_expired() const;
 

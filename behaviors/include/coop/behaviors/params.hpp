@@ -98,6 +98,9 @@ struct BehaviorParams {
   /// A peer's flag not heard for this long counts as INACTIVE: a silent peer (lost datagrams, a
   /// dead robot) can never hold us waiting as ACTIVE or lure us into pushing as WAITING.
   double peer_max_age_s = 1.0;
+  /// COOPERATIVE PUSH starts when this many robots, ourselves included, are WAITING (a k-of-N
+  /// vote; stale peers do not count). 0: when every peer heard is WAITING (the thesis's rule).
+  int push_vote_k = 0;
   /// GO AROUND BOX: farther from the box centroid than this many marker separations (Observer
   /// image) means the robot is following a wall, not the box → SEARCH.
   double go_around_max_range = 1.0;

@@ -47,11 +47,12 @@ class ObserverFeed {
   virtual ObserverPoints latest() = 0;
 };
 
-/// Our status flag and those of any number of peers.
+/// Our status flag and those of any number of peers. `votes` is our push vote (the WAITING
+/// robots we count, ourselves included; 0 when not WAITING), see PeerStatus::votes.
 class PeerLink {
  public:
   virtual ~PeerLink() = default;
-  virtual void publish(Status own) = 0;
+  virtual void publish(Status own, int votes) = 0;
   virtual std::vector<PeerStatus> peers() = 0;
 };
 

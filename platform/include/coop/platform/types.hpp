@@ -82,6 +82,9 @@ struct PeerStatus {
   Status status = Status::kInactive;
   /// When it was last heard, on the reader's clock, seconds.
   double stamp_s = 0.0;
+  /// Its push vote (behavior.push_vote_k): how many WAITING robots it counted, itself
+  /// included, when it last published; 0 when it is not WAITING.
+  int votes = 0;
 };
 
 }  // namespace coop

@@ -50,7 +50,8 @@ class MockRobot {
   /// Replaces the Observer's points (the robot marker from kinematics, if on, is kept).
   void set_observer(const ObserverPoints& points);
   ObserverPoints& observer() { return observer_; }
-  void set_peer(int robot_id, Status status, double stamp_s);
+  /// A peer's flag and push vote (PeerStatus::votes) as last heard at stamp_s.
+  void set_peer(int robot_id, Status status, double stamp_s, int votes = 0);
   void clear_peers() { peers_.clear(); }
   /// Stamps every peer's flag `now_s`: live peers repeat their flags.
   void refresh_peers(double now_s) {
@@ -68,7 +69,8 @@ class MockRobot {
   const std::vector<WheelCommand>& wheel_log() const { return wheel_log_; }
   WheelCommand wheels() const;  ///< the last command (zero before the first)
   const std::vector<Status>& published() const { return published_; }
-  Status last_status() const;  ///< last published (INACTIVE before the first)
+  Status last_status() const;                     ///< last published (INACTIVE before the first)
+  int last_votes() const { return last_votes_; }  ///< the vote last published (0 before)
   Rgb8 led() const { return led_; }
 
  private:
@@ -94,7 +96,7 @@ class MockRobot {
   };
   struct PeersImpl : PeerLink {
     MockRobot* owner;
-    void publish(Status own) override;
+    void publish(Status own, int votes) override;
     std::vector<PeerStatus> peers() override;
   };
 
@@ -109,6 +111,7 @@ class MockRobot {
   Kinematics kinematics_;
   std::vector<WheelCommand> wheel_log_;
   std::vector<Status> published_;
+  int last_votes_ = 0;
   Rgb8 led_;
   WheelsImpl wheels_impl_;
   IrImpl ir_impl_;

@@ -7,6 +7,7 @@
 #include <functional>
 #include <map>
 #include <memory>
+#include <string>
 #include <vector>
 
 #include "coop/net/datagram.hpp"
@@ -29,7 +30,11 @@ struct LinkStats {
   std::uint64_t replayed = 0;  ///< sequence number not newer: duplicate, reordered or replayed
   std::uint64_t ignored = 0;   ///< authentic but not for this reader (other type, own echo)
   std::uint64_t lost = 0;      ///< lost by injected faults (set_faults), not counted in received
-  std::uint64_t dropped() const { return malformed + unauthenticated + replayed + ignored + lost; }
+  std::uint64_t wrong_version = 0;    ///< authentic, but another datagram version (an old peer)
+  std::string wrong_version_message;  ///< what the latest of those said (wrong_version_message)
+  std::uint64_t dropped() const {
+    return malformed + unauthenticated + replayed + ignored + lost + wrong_version;
+  }
 };
 
 /// One datagram as the socket gave it.
@@ -138,7 +143,7 @@ class NetPeerLink : public PeerLink {
   NetPeerLink& operator=(const NetPeerLink&) = delete;
 
   void add_peer(const Endpoint& to) { peers_.push_back(to); }
-  void publish(Status own) override;
+  void publish(Status own, int votes) override;
   std::vector<PeerStatus> peers() override;
   void poll();
   const LinkStats& stats() const { return stats_; }
@@ -163,6 +168,7 @@ class NetPeerLink : public PeerLink {
   std::uint64_t sent_ = 0;
   bool sent_once_ = false;
   Status last_sent_ = Status::kInactive;
+  int last_votes_ = 0;
   double last_send_s_ = 0.0;
   std::map<int, PeerStatus> heard_;
 };

@@ -77,7 +77,7 @@ class SimCamera final : public Camera {
 /// everyone else's with the time it was last published (world time).
 class StatusBoard {
  public:
-  void publish(int robot_id, Status status, double now_s);
+  void publish(int robot_id, Status status, int votes, double now_s);
   /// Every robot's latest flag except `robot_id`'s, in order of robot id.
   std::vector<PeerStatus> peers_of(int robot_id) const;
 
@@ -89,7 +89,7 @@ class SimPeerLink final : public PeerLink {
  public:
   SimPeerLink(StatusBoard& board, const sim::World& world, int robot_id)
       : board_(board), world_(world), id_(robot_id) {}
-  void publish(Status own) override;
+  void publish(Status own, int votes) override;
   std::vector<PeerStatus> peers() override;
 
  private:

@@ -47,12 +47,13 @@ class FaultyPeerNetwork {
     int sender = 0;
     Status status = Status::kInactive;
     std::uint64_t seq = 0;
+    int votes = 0;
   };
   class Link final : public PeerLink {
    public:
     Link(FaultyPeerNetwork& net, int id, const LinkFaults& faults, std::uint64_t seed)
         : net_(net), id_(id), inbox_(faults, seed) {}
-    void publish(Status own) override;
+    void publish(Status own, int votes) override;
     std::vector<PeerStatus> peers() override;
 
     FaultyPeerNetwork& net_;

@@ -69,6 +69,10 @@ struct TrialRecord {
   /// logs carry their links' counters): links_counted is false and the record has no such fields.
   bool links_counted = false;
   LinkCounts observer_link, peer_link;
+  /// Pushes started (COOPERATIVE PUSH and ALIGN BOX), all robots summed. Counted only with the
+  /// push vote on (behavior.push_vote_k > 0), so the thesis's records keep their bytes.
+  bool pushes_counted = false;
+  int pushes = 0;
 };
 
 /// One Observer frame: what it published and what was true at capture.
