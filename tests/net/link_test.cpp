@@ -289,7 +289,7 @@ TEST(NetPeerLink, AnyNumberOfPeersAndOwnEchoIgnored) {
   for (auto& from : links) {
     for (auto& to : links) from->add_peer(to->local_endpoint());  // including itself
   }
-  for (int id = 0; id < 4; ++id) links[id]->publish(id % 2 ? Status::kActive : Status::kWaiting);
+  for (int id = 0; id < 4; ++id) links[id]->publish(id % 2 ? Status::kActive : Status::kWaiting, 0);
   for (int id = 0; id < 4; ++id) {
     ASSERT_TRUE(eventually([&] { return links[id]->peers().size() == 3; })) << id;
     for (const PeerStatus& p : links[id]->peers()) {
