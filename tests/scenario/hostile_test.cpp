@@ -43,6 +43,12 @@ TEST(Hostile, ImplausibleNumbersAreOutOfRange) {
   expect_error("overhead:\n  intrinsics: {width_px: 16384, height_px: 16384}\n", 2,
                "overhead.intrinsics.width_px", "out of range");
   expect_error("link:\n  loss: 1\n", 2, "link.loss", "must be in [0, 0.95]");
+  expect_error("experiment:\n  observer_outage: {start_s: -1}\n", 2,
+               "experiment.observer_outage.start_s", "must be in [0, 86400] s");
+  expect_error("experiment:\n  observer_outage: {start_s: 30, duration_s: 0}\n", 2,
+               "experiment.observer_outage.duration_s", "out of range");
+  expect_error("experiment:\n  observer_outage: {begin_s: 30}\n", 2,
+               "experiment.observer_outage.begin_s", "unknown key");
   // Ranges of a [min, max] value: each end against the table.
   expect_error("experiment:\n  randomise:\n    floor:\n      patch_mu: [0.1, 50]\n", 4,
                "experiment.randomise.floor.patch_mu.1", "out of range");

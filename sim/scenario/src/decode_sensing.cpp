@@ -216,6 +216,11 @@ void read_experiment(MapReader& top, ExperimentConfig& exp) {
   s.boolean("or_touches", exp.stop.or_touches);
   s.finish();
 
+  MapReader o(or_empty(r.take("observer_outage")), "experiment.observer_outage");
+  o.number("start_s", exp.observer_outage.start_s);
+  o.number("duration_s", exp.observer_outage.duration_s);  // absent: the rest of the trial
+  o.finish();
+
   MapReader d(or_empty(r.take("randomise")), "experiment.randomise");
   Randomisation& rnd = exp.randomise;
   const double deg = kPi / 180.0;

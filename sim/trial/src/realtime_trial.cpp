@@ -286,6 +286,7 @@ class RealtimeTrial {
 
   bool observer_silent(double now) const {
     const RealtimeFaults& f = opt_.faults;
+    if (sc_.experiment.observer_outage.covers(now)) return true;
     return f.observer_stop_start_s >= 0.0 && now >= f.observer_stop_start_s &&
            now < f.observer_stop_start_s + f.observer_stop_duration_s;
   }

@@ -97,13 +97,15 @@ struct Trial::Impl {
     last = overhead.detect(snap, ++seq, media->wants_frame(now), frame, out.times);
     have_frame = true;
     latest = last.points();
-    links.publish_frame(latest);
+    // A failed Observer (experiment.observer_outage) publishes nothing; the trial still measures.
+    if (!sc.experiment.observer_outage.covers(now)) links.publish_frame(latest);
     log.add(sc, snap, latest, world.state_hash());
     media->add_frame(frame, last, now);
   }
 
   void control_tick(double now) {
-    links.control_tick(have_frame ? &latest : nullptr);
+    const bool silent = sc.experiment.observer_outage.covers(now);
+    links.control_tick(have_frame && !silent ? &latest : nullptr);
     const double eyes_before = out.times.eye_render_s;
     {
       ScopedTimer timer(out.times.control_s);

@@ -6,6 +6,7 @@
 
 #include <array>
 #include <cstdint>
+#include <limits>
 #include <optional>
 #include <string>
 #include <vector>
@@ -215,6 +216,16 @@ struct Randomisation {
   FloorRandomisation floor;
 };
 
+/// The Observer fails mid-trial (experiment.observer_outage): from start_s on, for duration_s
+/// (infinite: the rest of the trial), its points stop reaching the robots, as if its program had
+/// died. The trial's own measurement (trace, metrics, stop check) goes on from the same camera.
+struct ObserverOutage {
+  double start_s = -1.0;  ///< simulated seconds; negative: no outage
+  double duration_s = std::numeric_limits<double>::infinity();
+  bool active() const { return start_s >= 0.0; }
+  bool covers(double t_s) const { return active() && t_s >= start_s && t_s - start_s < duration_s; }
+};
+
 struct ExperimentConfig {
   std::string name;
   int trials = 1;
@@ -224,6 +235,7 @@ struct ExperimentConfig {
   Randomisation randomise;
   double metrics_sample_s = 1.0;  ///< sampling interval of the metrics' box path
   ObserverRunConfig observer;     ///< YAML: observer.rate_hz, use_network, mode, projected_noise_px
+  ObserverOutage observer_outage;
 };
 
 struct TimingConfig {
