@@ -10,6 +10,14 @@
 #include "states.hpp"
 
 namespace coop {
+namespace {
+
+void forget_positions(ObserverPoints& p) {
+  p.marker_a.valid = p.marker_b.valid = p.goal.valid = false;
+  p.robots.clear();
+}
+
+}  // namespace
 
 const char* to_string(BehaviorState state) {
   switch (state) {
@@ -65,6 +73,8 @@ struct Controller::Impl {
   void tick(double now_s, Robot& robot);
   void sense(double now_s, Robot& robot);
   void expire_stale_peers(double now_s, std::vector<PeerStatus>& peers);
+  void update_blind(double now_s);
+  bool runs_blind(BehaviorState s) const;
   void enter(BehaviorState next, const char* stimulus, double now_s, bool resuming = false);
   states::State& logic(BehaviorState s);
 
@@ -93,6 +103,7 @@ struct Controller::Impl {
   std::uint32_t blob_seq = 0;
   std::vector<int> stale_peers;  ///< ids whose flag is stale now
   int peer_flags_expired = 0;
+  double observer_lost_s = -1.0;  ///< first tick without fresh Observer points (−1: fresh)
 };
 
 Controller::Controller(const BehaviorParams& params, int robot_id, std::uint64_t seed,
@@ -159,10 +170,14 @@ void Controller::Impl::tick(double now_s, Robot& robot) {
   }
   last_tick_s = now_s;
   sense(now_s, robot);
+  update_blind(now_s);
 
-  if (!context.senses().observer_fresh && state != BehaviorState::kStopped) {
+  const states::Senses& s = context.senses();
+  if (!s.observer_fresh && state != BehaviorState::kStopped && !(s.blind && runs_blind(state))) {
     stopped.interrupt(state);
     enter(BehaviorState::kStopped, "observer stale", now_s);
+  } else if (state == BehaviorState::kStopped && s.blind && runs_blind(stopped.resume_state())) {
+    enter(stopped.resume_state(), "observer lost: the peer waits to push", now_s, true);
   } else {
     const states::Next next = logic(state).tick(context, now_s);
     if (next.go) enter(next.state, next.stimulus, now_s, next.resuming);
@@ -180,6 +195,8 @@ void Controller::Impl::sense(double now_s, Robot& robot) {
     s.points = ObserverPoints{};
   }
   s.observer_fresh = s.points.seq != 0 && now_s - s.points.stamp_s <= params.observer_max_age_s;
+  // With a fallback, states tick on stale points: those say nothing about now, so forget them.
+  if (!s.observer_fresh && params.observer_fallback != 0) forget_positions(s.points);
   s.box = measure_box(s.points);
   if (s.box.valid) s.measure = s.box;
   s.self = find_robot_point(s.points, robot_id);
@@ -205,6 +222,39 @@ void Controller::Impl::sense(double now_s, Robot& robot) {
     }
   }
   expire_stale_peers(now_s, s.peers);
+}
+
+// The Observer lost: carry on blind (observer_fallback 1) from a last good measure, for at most
+// observer_fallback_max_s; fresh points end it.
+void Controller::Impl::update_blind(double now_s) {
+  states::Senses& s = context.senses_to_fill();
+  if (s.observer_fresh) {
+    observer_lost_s = -1.0;
+    s.blind = false;
+    return;
+  }
+  if (observer_lost_s < 0.0) observer_lost_s = now_s;
+  s.blind = params.observer_fallback == 1 && context.decided.valid &&
+            now_s - observer_lost_s <= params.observer_fallback_max_s;
+}
+
+// What a robot can do on its own eye and IR: find red, approach, dock, back off, jerk, and push
+// with its peer on the last good Δ decision, its own or a WAITING peer's (the two robots read
+// the box at different instants: the one that waits decided on the later frame, or both would be
+// aligning). ALIGN BOX on its own, GO AROUND BOX and a Δ above Δτ need the Observer: they stop.
+bool Controller::Impl::runs_blind(BehaviorState s) const {
+  switch (s) {
+    case BehaviorState::kGoAround:
+    case BehaviorState::kStopped:
+      return false;
+    case BehaviorState::kAlignBox:
+      return context.any_peer(Status::kWaiting);
+    case BehaviorState::kReadyToPush:
+      return context.decided.delta_px <= params.d1d2_threshold_px ||
+             context.any_peer(Status::kWaiting);
+    default:
+      return true;
+  }
 }
 
 void Controller::Impl::expire_stale_peers(double now_s, std::vector<PeerStatus>& peers) {

@@ -31,11 +31,13 @@ void PushSettle::start(const StateContext& c, double now_s) {
 bool PushSettle::settled(const StateContext& c, double now_s) const {
   const Senses& s = c.senses();
   const double settle_s = c.params().settle_s;
+  if (s.blind) return now_s >= end_s_ + settle_s;  // no frame to wait for
   return now_s >= end_s_ + settle_s && s.points.seq != end_seq_ &&
          s.points.stamp_s >= end_s_ + settle_s && s.box.valid;
 }
 
 bool PushSettle::gave_up(const StateContext& c, double now_s) const {
+  if (c.senses().blind) return false;
   return now_s >= end_s_ + c.params().settle_s + c.params().observer_wait_s;
 }
 
@@ -131,6 +133,12 @@ Next ReadyToPush::tick(StateContext& c, double now_s) {
   const Senses& s = c.senses();
   c.drive(0.0, 0.0);
   if (!c.docked(p.ir_hysteresis)) return go_to(BehaviorState::kReposition, "not docked");
+  // Blind, the controller lets us tick only on an aligned last Δ or a WAITING peer.
+  if (s.blind) {
+    return go_to(BehaviorState::kCooperativePush, c.decided.delta_px <= p.d1d2_threshold_px
+                                                      ? "observer lost: last delta aligned"
+                                                      : "observer lost: the peer waits to push");
+  }
   if (!s.box.valid) {
     // Never decide on garbage: wait for a frame with both markers and the goal.
     if (now_s >= deadline_s_) return go_to(BehaviorState::kBackoff, "no Observer points");
@@ -141,6 +149,7 @@ Next ReadyToPush::tick(StateContext& c, double now_s) {
   if (s.self.valid && docked_on_goal_side(s.points, s.self, p.wrong_side_margin_px)) {
     return go_to(BehaviorState::kGoAround, "docked on the goal side");
   }
+  c.decided = s.box;
   if (s.box.delta_px <= p.d1d2_threshold_px) {
     return go_to(BehaviorState::kCooperativePush, "delta <= threshold");
   }
@@ -153,6 +162,10 @@ void AlignBox::enter(StateContext& /*c*/, double now_s, bool /*resuming*/) {
 }
 
 Next AlignBox::tick(StateContext& c, double now_s) {
+  if (c.senses().blind) {
+    // Only ticked blind with a WAITING peer: it decided "aligned" on a later frame; join it.
+    return go_to(BehaviorState::kReadyToPush, "observer lost: the peer waits to push");
+  }
   switch (step_) {
     case Step::kDecide:
       return decide(c, now_s);
@@ -307,11 +320,12 @@ Next CooperativePush::tick(StateContext& c, double now_s) {
 
 Next CooperativePush::wait(StateContext& c, double now_s) {
   const BehaviorParams& p = c.params();
-  const BoxMeasure& box = c.senses().box;
+  const BoxMeasure& box = c.push_measure();
   c.drive(0.0, 0.0);
   c.set_status(Status::kWaiting);
   // Start check first: a peer that started a tick earlier moves the box a little.
   if (c.all_peers(Status::kWaiting) && box.valid) {
+    c.decided = box;
     saved_ = box;
     last_push_s_ = push_duration_s(p, box.d1_px, box.d2_px);
     c.drive(p.push_speed_mps, p.push_speed_mps);
@@ -329,6 +343,7 @@ Next CooperativePush::push_done(StateContext& c, double now_s) {
   const BehaviorParams& p = c.params();
   const BoxMeasure& box = c.senses().box;
   c.wrong_end.forget();
+  if (c.senses().blind) return blind_push_done(c, now_s);
   const bool progress = box.mean_px() < saved_.mean_px() - p.progress_min_px;
   stalled_pushes_ = progress ? 0 : stalled_pushes_ + 1;
   if (stalled_pushes_ >= p.stalled_push_limit) {
@@ -347,6 +362,17 @@ Next CooperativePush::push_done(StateContext& c, double now_s) {
   return go_to(BehaviorState::kReadyToPush, box.delta_px > p.d1d2_threshold_px
                                                 ? "delta above threshold after push"
                                                 : "no progress after push");
+}
+
+// Blind, a push cannot be judged (the eye is dark in contact, the IR reads the face whether or
+// not the box slid): it counts as progress, and observer_fallback_max_s bounds how many follow.
+Next CooperativePush::blind_push_done(StateContext& c, double now_s) {
+  stalled_pushes_ = 0;
+  if (backoff_after_this_push(c)) {
+    return go_to(BehaviorState::kBackoff, "blind push done: back off to see the box");
+  }
+  wait_again(c, now_s);
+  return stay();
 }
 
 bool CooperativePush::backoff_after_this_push(const StateContext& c) const {

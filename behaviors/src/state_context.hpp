@@ -25,6 +25,9 @@ struct Senses {
   IrReadings ir;
   RedBlob blob;
   std::vector<PeerStatus> peers;  ///< the others' flags, stale ones taken as INACTIVE
+  /// The Observer is lost and the robot carries on with its own eye and IR (observer_fallback):
+  /// no point above is valid; StateContext::decided holds the last Δ decision.
+  bool blind = false;
 };
 
 /// Sign of D1 − D2 when our ALIGN push last made Δ grow (remember_wrong_end): ALIGN writes
@@ -83,6 +86,9 @@ class StateContext {
   /// BACKOFFs in a row since the robot last docked.
   int backoff_streak = 0;
   WrongEndMemory wrong_end;
+  /// D1, D2, Δ of the box at rest when READY TO PUSH last decided, or a COOPERATIVE PUSH last
+  /// started (frames taken during a push show the box turning): what a blind robot goes on.
+  BoxMeasure decided;
 
   // Questions on this tick's readings.
   int ir_front() const;
@@ -100,6 +106,8 @@ class StateContext {
   bool any_peer(Status status) const;
   bool all_peers(Status status) const;
   bool lower_id_peer_active() const;
+  /// What a push is timed and started on: this tick's D1, D2, Δ, or blind the last good ones.
+  const BoxMeasure& push_measure() const { return senses_.blind ? decided : senses_.box; }
 
  private:
   const BehaviorParams& params_;

@@ -103,7 +103,8 @@ class CooperativePush : public State {
  private:
   enum class Step : std::uint8_t { kWait, kPush, kSettle };
   Next wait(StateContext& c, double now_s);
-  Next push_done(StateContext& c, double now_s);  ///< again, READY, or BACKOFF
+  Next push_done(StateContext& c, double now_s);        ///< again, READY, or BACKOFF
+  Next blind_push_done(StateContext& c, double now_s);  ///< the Observer lost: again or BACKOFF
   void wait_again(StateContext& c, double now_s);
   bool backoff_after_this_push(const StateContext& c) const;
 
@@ -160,6 +161,7 @@ class Stopped : public State {
  public:
   explicit Stopped(BehaviorState resume) : resume_(resume) {}
   void interrupt(BehaviorState state) { resume_ = state; }
+  BehaviorState resume_state() const { return resume_; }
   void enter(StateContext& c, double now_s, bool resuming) override;
   Next tick(StateContext& c, double now_s) override;
 

@@ -83,6 +83,15 @@ struct BehaviorParams {
   /// the same way (sign of D1 − D2) the robot leaves the next ALIGN turn to its peer once,
   /// then tries again; forgotten after GO AROUND BOX and a COOPERATIVE PUSH. 0: the thesis.
   int remember_wrong_end = 0;
+  /// What a robot does when the Observer's points go stale (the thesis's future work,
+  /// docs/future-work.md): 0 stops and waits for them (the thesis); 1 carries on with its own
+  /// eye and IR, keeping the last good Δ decision: it re-docks and pushes together with its peer
+  /// as long as that decision was "aligned", and stops where the Observer is indispensable
+  /// (ALIGN BOX, GO AROUND BOX, a last Δ above Δτ). Fresh points end it.
+  int observer_fallback = 0;
+  /// observer_fallback 1: carry on without the Observer at most this long, then stop and wait
+  /// (the robots cannot tell where the box is going: a bound on how far they push it blind).
+  double observer_fallback_max_s = 300.0;
   double go_around_timeout_s = 60.0;  ///< GO AROUND BOX gives up (→ SEARCH) after this
   double go_around_extra_s =
       3.0;  ///< GO AROUND BOX: keep following this long once on the right side
