@@ -25,6 +25,9 @@ struct Senses {
   IrReadings ir;
   RedBlob blob;
   std::vector<PeerStatus> peers;  ///< the others' flags, stale ones taken as INACTIVE
+  /// The Observer is lost and the robot carries on with its own eye and IR (observer_fallback):
+  /// no point above is valid; StateContext::decided holds the last Δ decision.
+  bool blind = false;
 };
 
 /// Sign of D1 − D2 when our ALIGN push last made Δ grow (remember_wrong_end): ALIGN writes
@@ -85,6 +88,9 @@ class StateContext {
   /// Pushes started (COOPERATIVE PUSH and ALIGN BOX).
   int pushes = 0;
   WrongEndMemory wrong_end;
+  /// D1, D2, Δ of the box at rest when READY TO PUSH last decided, or a COOPERATIVE PUSH last
+  /// started (frames taken during a push show the box turning): what a blind robot goes on.
+  BoxMeasure decided;
 
   // Questions on this tick's readings.
   int ir_front() const;
@@ -113,6 +119,8 @@ class StateContext {
   /// The push vote carries (we are WAITING): push_vote_k 0, every peer heard is WAITING; else
   /// k robots WAITING by our count, or a WAITING peer that counted k (it pushes already: join).
   bool push_vote_carried() const;
+  /// What a push is timed and started on: this tick's D1, D2, Δ, or blind the last good ones.
+  const BoxMeasure& push_measure() const { return senses_.blind ? decided : senses_.box; }
 
  private:
   const BehaviorParams& params_;
