@@ -149,13 +149,13 @@ Detector::Detector(ObserverConfig config, DetectorOptions options)
   if (!(config_.min_blob_area_px >= 0.0))
     throw std::invalid_argument("observer: min_blob_area_px must be >= 0");
 
-  std::vector<HsvRange> classes = {config_.red, config_.green};
-  for (const auto& rc : config_.robot_colours) classes.push_back(rc.second);
-  groups_.resize((classes.size() + 7) / 8);
-  for (std::size_t k = 0; k < classes.size(); ++k) {
+  classes_ = {config_.red, config_.green};
+  for (const auto& rc : config_.robot_colours) classes_.push_back(rc.second);
+  groups_.resize((classes_.size() + 7) / 8);
+  for (std::size_t k = 0; k < classes_.size(); ++k) {
     ClassGroup& g = groups_[k / 8];
     const auto bit = static_cast<std::uint8_t>(1u << (k % 8));
-    const HsvRange& r = classes[k];
+    const HsvRange& r = classes_[k];
     for (int i = 0; i < 256; ++i) {
       if (in_hue(r, i)) g.h[i] |= bit;
       if (i >= r.s_min && i <= r.s_max) g.s[i] |= bit;
@@ -173,6 +173,13 @@ void Detector::classify(const cv::Mat& hsv, int group, cv::Mat& bits) const {
     std::uint8_t* out = bits.ptr<std::uint8_t>(y);
     for (int x = 0; x < hsv.cols; ++x, p += 3) out[x] = g.h[p[0]] & g.s[p[1]] & g.v[p[2]];
   }
+}
+
+void Detector::classify_bgr(const cv::Mat& bgr, std::vector<cv::Mat>& bits) const {
+  cv::Mat hsv;
+  cv::cvtColor(bgr, hsv, cv::COLOR_BGR2HSV);
+  bits.resize(groups_.size());
+  for (std::size_t g = 0; g < groups_.size(); ++g) classify(hsv, static_cast<int>(g), bits[g]);
 }
 
 void Detector::add_fragments(const cv::Mat& mask, cv::Point offset, std::vector<Fragment>& out) {
@@ -193,13 +200,15 @@ std::vector<Detector::Fragment> Detector::fragments_of(FrameSource& source, int 
   const int group = cls / 8;
   const cv::Scalar bit(1 << (cls % 8));
   std::vector<Fragment> frags;
-  cv::bitwise_and(bits_[static_cast<std::size_t>(group)], bit, mask_);
+  if (extent_.empty()) return frags;
+  // Outside extent_ every bit is zero: the contours there are the whole image's.
+  cv::bitwise_and(bits_[static_cast<std::size_t>(group)](extent_), bit, mask_);
   if (!coarse_) {
-    add_fragments(mask_, cv::Point(0, 0), frags);
+    add_fragments(mask_, extent_.tl(), frags);
     return frags;
   }
   contours_.clear();
-  cv::findContours(mask_, contours_, cv::RETR_EXTERNAL, cv::CHAIN_APPROX_SIMPLE);
+  cv::findContours(mask_, contours_, cv::RETR_EXTERNAL, cv::CHAIN_APPROX_SIMPLE, extent_.tl());
   std::vector<cv::Rect> windows;
   for (const auto& c : contours_) {
     const cv::Rect r = cv::boundingRect(c);
@@ -312,14 +321,16 @@ Detections Detector::detect(const cv::Mat& bgr, std::uint32_t seq, double stamp_
 Detections Detector::detect(FrameSource& source, std::uint32_t seq, double stamp_s) {
   const cv::Size size = source.size();
   coarse_ = options_.coarse_to_fine && size.width >= 32 && size.height >= 32;
-  if (coarse_) {
-    source.half(small_);
+  if (!coarse_ || !source.half_classes(*this, bits_, extent_)) {
+    if (coarse_)
+      source.half(small_);
+    else
+      source.region(cv::Rect(cv::Point(0, 0), size), small_);
     cv::cvtColor(small_, hsv_, cv::COLOR_BGR2HSV);
-  } else {
-    source.region(cv::Rect(cv::Point(0, 0), size), small_);
-    cv::cvtColor(small_, hsv_, cv::COLOR_BGR2HSV);
+    for (std::size_t g = 0; g < groups_.size(); ++g)
+      classify(hsv_, static_cast<int>(g), bits_[g]);
+    extent_ = cv::Rect(cv::Point(0, 0), hsv_.size());
   }
-  for (std::size_t g = 0; g < groups_.size(); ++g) classify(hsv_, static_cast<int>(g), bits_[g]);
 
   Detections d;
   d.seq = seq;
@@ -339,6 +350,70 @@ Detections Detector::detect(FrameSource& source, std::uint32_t seq, double stamp
     d.robots.emplace_back(config_.robot_colours[i].first, blobs.empty() ? Blob{} : blobs[0]);
   }
   return d;
+}
+
+NoisyClasses::NoisyClasses(const Detector& detector, int up, int down) : up_(up), down_(down) {
+  for (const HsvRange& r : detector.classes()) {
+    Class c;
+    c.range = r;
+    for (int h = 0; h <= 180; ++h) c.hues_below[h + 1] = c.hues_below[h] + (in_hue(r, h) ? 1 : 0);
+    classes_.push_back(c);
+  }
+}
+
+bool NoisyClasses::any_hue(const Class& c, int h_lo, int h_hi) const {
+  // [h_lo, h_hi] may reach below 0 (red wraps to 180 - k) but never past 180 + 180.
+  if (h_lo < 0) return any_hue(c, 0, h_hi) || any_hue(c, std::max(0, h_lo + 180), 180);
+  h_lo = std::max(0, h_lo);
+  h_hi = std::min(180, h_hi);
+  return h_lo <= h_hi && c.hues_below[h_hi + 1] - c.hues_below[h_lo] > 0;
+}
+
+bool NoisyClasses::may_be_classified(const std::uint8_t* bgr) const {
+  // Each channel's range under the noise, RGB order.
+  std::array<int, 3> lo{}, hi{};
+  for (int k = 0; k < 3; ++k) {
+    lo[k] = std::max(0, bgr[2 - k] - down_);
+    hi[k] = std::min(255, bgr[2 - k] + up_);
+  }
+  // V is the largest channel; S = 255 (V - smallest) / V, which OpenCV rounds through a
+  // fixed-point table to within 0.53: one level of slack either way.
+  const int v_lo = std::max({lo[0], lo[1], lo[2]}), v_hi = std::max({hi[0], hi[1], hi[2]});
+  const int min_lo = std::min({lo[0], lo[1], lo[2]}), min_hi = std::min({hi[0], hi[1], hi[2]});
+  const int diff_lo = std::max(0, v_lo - min_hi), diff_hi = v_hi - min_lo;
+  const int s_hi = v_lo == 0 ? 255 : std::min(255, 255 * diff_hi / v_lo + 1);
+  const int s_lo = v_hi == 0 ? 0 : std::max(0, 255 * diff_lo / v_hi - 1);
+  // H per possible largest channel m (OpenCV: base 0 / 60 / 120 for R / G / B, plus
+  // 30 (a - b) / diff with (a, b) = (G, B), (B, R), (R, G)), over the ranges clipped to m being
+  // the largest: interval arithmetic on the quotient, one level of slack.
+  std::array<int, 3> h_lo{}, h_hi{};
+  std::array<bool, 3> possible{};
+  bool any_grey = false;  // diff may be 0: OpenCV's hue is then 0, and the bound says nothing
+  for (int m = 0; m < 3; ++m) {
+    const int a = (m + 1) % 3, b = (m + 2) % 3;
+    const int m_lo = std::max({lo[m], lo[a], lo[b]}), m_hi = hi[m];
+    if (m_lo > m_hi) continue;  // m can never be the largest
+    possible[m] = true;
+    const int a_hi = std::min(hi[a], m_hi), b_hi = std::min(hi[b], m_hi);
+    const int d_lo = m_lo - std::min(a_hi, b_hi), d_hi = m_hi - std::min(lo[a], lo[b]);
+    if (d_lo <= 0) {
+      any_grey = true;
+      continue;
+    }
+    const int n_lo = lo[a] - b_hi, n_hi = a_hi - lo[b];
+    const double q_lo = std::min(static_cast<double>(n_lo) / d_lo, static_cast<double>(n_lo) / d_hi);
+    const double q_hi = std::max(static_cast<double>(n_hi) / d_lo, static_cast<double>(n_hi) / d_hi);
+    h_lo[m] = 60 * m + static_cast<int>(std::floor(30.0 * std::max(-1.0, q_lo))) - 1;
+    h_hi[m] = 60 * m + static_cast<int>(std::ceil(30.0 * std::min(1.0, q_hi))) + 1;
+  }
+  for (const Class& c : classes_) {
+    const HsvRange& r = c.range;
+    if (v_hi < r.v_min || v_lo > r.v_max || s_hi < r.s_min || s_lo > r.s_max) continue;
+    if (any_grey) return true;
+    for (int m = 0; m < 3; ++m)
+      if (possible[m] && any_hue(c, h_lo[m], h_hi[m])) return true;
+  }
+  return false;
 }
 
 }  // namespace coop::observer

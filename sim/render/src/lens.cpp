@@ -173,6 +173,11 @@ SensorNoise::SensorNoise(cv::Size frame, double sd, std::uint64_t seed) : rng_(s
   field.convertTo(plus_, CV_8UC3);  // saturates negatives to 0
   cv::Mat negated = -field;
   negated.convertTo(minus_, CV_8UC3);
+  double most = 0.0;
+  cv::minMaxLoc(plus_.reshape(1), nullptr, &most);
+  up_ = static_cast<int>(most);
+  cv::minMaxLoc(minus_.reshape(1), nullptr, &most);
+  down_ = static_cast<int>(most);
 }
 
 cv::Rect SensorNoise::next_window(cv::Size frame) {
@@ -230,6 +235,20 @@ void SensorNoise::apply_half(const cv::Mat& src, const cv::Rect& window, cv::Mat
       d[1] = r[1];
       d[2] = r[2];
     }
+  }
+}
+
+void SensorNoise::apply_points(const cv::Mat& src, const cv::Rect& window,
+                               const std::vector<cv::Point>& at, cv::Mat& dst) const {
+  dst.create(1, static_cast<int>(at.size()), CV_8UC3);
+  std::uint8_t* d = dst.ptr<std::uint8_t>(0);
+  for (const cv::Point& p : at) {
+    const int x = window.x + p.x, y = window.y + p.y;
+    const std::uint8_t* s = src.ptr<std::uint8_t>(p.y) + 3 * p.x;
+    const std::uint8_t* plus = plus_.ptr<std::uint8_t>(y) + 3 * x;
+    const std::uint8_t* minus = minus_.ptr<std::uint8_t>(y) + 3 * x;
+    for (int c = 0; c < 3; ++c, ++d)
+      *d = static_cast<std::uint8_t>(std::max(0, std::min(255, s[c] + plus[c]) - minus[c]));
   }
 }
 

@@ -69,11 +69,18 @@ class SensorNoise {
   /// What apply with `window` gives at src's pixels (2x, 2y), into dst (half size, rounded as
   /// cv::resize rounds).
   void apply_half(const cv::Mat& src, const cv::Rect& window, cv::Mat& dst) const;
+  /// What apply with `window` gives at src's pixels `at`, into dst (1 × at.size()).
+  void apply_points(const cv::Mat& src, const cv::Rect& window, const std::vector<cv::Point>& at,
+                    cv::Mat& dst) const;
+  /// The largest change the field makes to a channel, upwards and downwards.
+  int up() const { return up_; }
+  int down() const { return down_; }
 
  private:
   void add_row(const std::uint8_t* s, int y, int x, int n, std::uint8_t* d) const;
   static constexpr int kMargin = 64;
   cv::Mat plus_, minus_;  // the positive and negative parts, 8UC3
+  int up_ = 0, down_ = 0;
   std::mt19937_64 rng_;
 };
 

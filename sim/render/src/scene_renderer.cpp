@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -111,6 +112,15 @@ struct SceneRenderer::Impl {
   bool lazy_noise = false, lazy_whole = false;
   cv::Rect lazy_window;
   cv::Mat lazy_frame;
+  // Which half-resolution samples of bgr the caller's table marks, and the rectangles of bgr
+  // changed since they were looked at.
+  struct Candidates {
+    const void* key = nullptr;
+    cv::Mat marked;               // 8UC1, half size
+    std::vector<int> row_marks;   // marked samples per row
+    std::vector<cv::Rect> changed;
+    bool all_changed = true;
+  } cand;
 
   Impl(RenderContext& context, const Scenario& sc, std::uint64_t seed)
       : gl(context.impl()),
@@ -262,8 +272,25 @@ struct SceneRenderer::Impl {
     return out;
   }
 
+  // Above this many changed rectangles the candidates are looked at again everywhere.
+  static constexpr std::size_t kMaxChanged = 256;
+
+  void changed(const cv::Rect& frame_rect) {
+    if (cand.all_changed) return;
+    if (cand.changed.size() >= kMaxChanged) {
+      cand.all_changed = true;
+      cand.changed.clear();
+      return;
+    }
+    cand.changed.push_back(frame_rect);
+  }
+
   // rgba (changed in `rects`, or whole) → bgr, the noise-free frame.
   void finish_frame(const std::vector<cv::Rect>& rects, bool whole, bool lens_on) {
+    if (whole) {
+      cand.all_changed = true;
+      cand.changed.clear();
+    }
     const LensWarp& lw = lens();
     if (lens_on && !lw.identity()) {
       if (whole) {
@@ -275,6 +302,7 @@ struct SceneRenderer::Impl {
       for (const cv::Rect& r : rects) {
         const cv::Rect o = lw.affected(r);
         if (o.empty()) continue;
+        changed(o);
         lw.apply(rgba, warped, o);
         cv::Mat dst = bgr(o);
         cv::cvtColor(warped(o), dst, cv::COLOR_RGBA2BGR);
@@ -285,6 +313,7 @@ struct SceneRenderer::Impl {
         return;
       }
       for (const cv::Rect& r : rects) {
+        changed(r);
         cv::Mat dst = bgr(r);
         cv::cvtColor(rgba(r), dst, cv::COLOR_RGBA2BGR);
       }
@@ -306,6 +335,7 @@ struct SceneRenderer::Impl {
       for (const cv::Rect& r : rects) {
         const cv::Rect part = r & roi;
         if (part.empty()) continue;
+        changed(part - corner);
         cv::Mat dst = bgr(part - corner);
         cv::cvtColor(rgba(part), dst, cv::COLOR_RGBA2BGR);
       }
@@ -340,6 +370,43 @@ struct SceneRenderer::Impl {
     kept.statics = statics_version;
     kept.goal = snap.goal;
     kept.moving = std::move(moving);
+  }
+
+  // Brings cand.marked to bgr and `marks`: the samples (2x, 2y) of the changed rectangles.
+  void update_candidates(const void* key, const std::function<bool(const std::uint8_t*)>& marks) {
+    const cv::Size half(cvRound(bgr.cols * 0.5), cvRound(bgr.rows * 0.5));
+    if (cand.key != key || cand.marked.size() != half) {
+      cand.key = key;
+      cand.all_changed = true;
+    }
+    if (cand.all_changed) {
+      cand.marked.create(half, CV_8UC1);
+      cand.row_marks.assign(static_cast<std::size_t>(half.height), 0);
+      cand.changed.assign(1, cv::Rect(cv::Point(0, 0), bgr.size()));
+      cand.all_changed = false;
+    }
+    for (const cv::Rect& r : cand.changed) {
+      // The samples inside r: rows and columns 2k with r.y <= 2k < r.y + r.height.
+      const int y0 = (r.y + 1) / 2, y1 = std::min(half.height, (r.y + r.height + 1) / 2);
+      const int x0 = (r.x + 1) / 2, x1 = std::min(half.width, (r.x + r.width + 1) / 2);
+      for (int y = y0; y < y1; ++y) {
+        const std::uint8_t* p = bgr.ptr<std::uint8_t>(2 * y) + 6 * x0;
+        std::uint8_t* mark = cand.marked.ptr<std::uint8_t>(y);
+        // Flat faces repeat one colour along a row: ask once per run.
+        int last = -1;
+        std::uint8_t last_mark = 0;
+        for (int x = x0; x < x1; ++x, p += 6) {
+          const int colour = p[0] | p[1] << 8 | p[2] << 16;
+          if (colour != last) {
+            last = colour;
+            last_mark = marks(p) ? 1 : 0;
+          }
+          mark[x] = last_mark;
+        }
+        cand.row_marks[static_cast<std::size_t>(y)] = cv::countNonZero(cand.marked.row(y));
+      }
+    }
+    cand.changed.clear();
   }
 
   RenderTarget& eye_target(int i) {
@@ -452,6 +519,52 @@ void LazyOverheadFrame::region(const cv::Rect& r, cv::Mat& out) const {
     m.noise_field->apply_region(m.bgr, m.lazy_window, r, out);
   else
     out = (m.lazy_whole ? m.lazy_frame : m.bgr)(r);
+}
+
+cv::Size LazyOverheadFrame::half_size() const {
+  const cv::Size s = size();
+  return cv::Size(cvRound(s.width * 0.5), cvRound(s.height * 0.5));
+}
+
+bool LazyOverheadFrame::lazy_noise() const {
+  return renderer_->impl_->lazy_noise;
+}
+
+int LazyOverheadFrame::noise_up() const {
+  const auto& m = *renderer_->impl_;
+  return m.lazy_noise ? m.noise_field->up() : 0;
+}
+
+int LazyOverheadFrame::noise_down() const {
+  const auto& m = *renderer_->impl_;
+  return m.lazy_noise ? m.noise_field->down() : 0;
+}
+
+bool LazyOverheadFrame::half_candidates(const void* key,
+                                        const std::function<bool(const std::uint8_t*)>& marks,
+                                        std::vector<cv::Point>& at, cv::Mat& values,
+                                        cv::Rect& extent) const {
+  auto& m = *renderer_->impl_;
+  if (!m.lazy_noise) return false;
+  m.update_candidates(key, marks);
+  at.clear();
+  int x0 = INT32_MAX, x1 = -1, y0 = -1, y1 = -1;
+  for (int y = 0; y < m.cand.marked.rows; ++y) {
+    if (m.cand.row_marks[static_cast<std::size_t>(y)] == 0) continue;
+    if (y0 < 0) y0 = y;
+    y1 = y;
+    const std::uint8_t* mark = m.cand.marked.ptr<std::uint8_t>(y);
+    for (int x = 0; x < m.cand.marked.cols; ++x) {
+      if (!mark[x]) continue;
+      at.emplace_back(2 * x, 2 * y);  // full resolution for the noise, halved below
+      x0 = std::min(x0, x);
+      x1 = std::max(x1, x);
+    }
+  }
+  extent = y0 < 0 ? cv::Rect() : cv::Rect(x0, y0, x1 - x0 + 1, y1 - y0 + 1);
+  m.noise_field->apply_points(m.bgr, m.lazy_window, at, values);
+  for (cv::Point& p : at) p /= 2;
+  return true;
 }
 
 void LazyOverheadFrame::whole(cv::Mat& out) const {

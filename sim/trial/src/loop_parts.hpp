@@ -22,18 +22,6 @@
 
 namespace coop::trial {
 
-/// The renderer's lazy Observer frame as the detector's pixel source.
-class LazySource final : public observer::FrameSource {
- public:
-  explicit LazySource(const sim::render::LazyOverheadFrame& frame) : frame_(frame) {}
-  cv::Size size() const override { return frame_.size(); }
-  void half(cv::Mat& out) override { frame_.half(out); }
-  void region(const cv::Rect& r, cv::Mat& out) override { frame_.region(r, out); }
-
- private:
-  const sim::render::LazyOverheadFrame& frame_;
-};
-
 // Seed streams of one trial: each consumer gets its own, derived from the trial seed.
 enum Stream : std::uint64_t {
   kPlacement = 0,

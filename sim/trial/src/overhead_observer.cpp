@@ -1,6 +1,7 @@
 #include "overhead_observer.hpp"
 
 #include "coop/trial/trial_metrics.hpp"
+#include "coop/trial/lazy_source.hpp"
 #include "loop_parts.hpp"
 
 namespace coop::trial {
@@ -36,7 +37,7 @@ observer::Detections OverheadObserver::detect(const sim::WorldSnapshot& snap, st
     if (whole) lazy->whole(frame);
   }
   ScopedTimer detect(times.detect_s);
-  LazySource source(*lazy);
+  LazySource source(*lazy, noisy_classes_);
   return detector_.detect(source, seq, snap.time_s);
 }
 

@@ -4,6 +4,7 @@
 
 #include <cstdint>
 #include <memory>
+#include <optional>
 
 #include <opencv2/core.hpp>
 
@@ -41,6 +42,7 @@ class OverheadObserver {
   sim::render::SceneRenderer* renderer_;
   sim::render::CameraModel camera_;
   observer::Detector detector_;
+  std::optional<observer::NoisyClasses> noisy_classes_;  // the detector's, for the noise
   std::unique_ptr<sim::projected::ProjectedObserver> projected_;
 };
 

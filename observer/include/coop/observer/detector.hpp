@@ -71,6 +71,8 @@ struct DetectorOptions {
   double split_area_factor = 1.35;
 };
 
+class Detector;
+
 /// Where the detector reads a frame's pixels. The detector reads every second pixel of every
 /// second row, then full-resolution windows around what it found: a source may make only those
 /// pixels (the simulator adds its sensor noise only there) instead of a whole frame.
@@ -81,6 +83,15 @@ class FrameSource {
   /// Pixel (2x, 2y) of the frame at (x, y): BGR 8UC3 of cv::resize(frame, 0.5, INTER_NEAREST)'s
   /// size.
   virtual void half(cv::Mat& out) = 0;
+  /// Optional: half()'s class bits as `detector` classifies them (Detector::classify_bgr), one
+  /// 8UC1 image of half()'s size per class group, all bits outside `extent` zero. A source
+  /// that knows most pixels cannot be in any class (the simulator, from its noise-free frame)
+  /// converts only the others. False: the detector converts half() itself.
+  virtual bool half_classes(const Detector& detector, std::vector<cv::Mat>& bits,
+                            cv::Rect& extent) {
+    (void)detector, (void)bits, (void)extent;
+    return false;
+  }
   /// The frame's pixels in `r` (inside the frame), BGR 8UC3; `out` may share the frame's memory.
   virtual void region(const cv::Rect& r, cv::Mat& out) = 0;
 };
@@ -113,6 +124,14 @@ class Detector {
   /// How large one marker looks across the image; an empty map (the default) never splits.
   void set_marker_sizes(MarkerSizeMap sizes) { sizes_ = std::move(sizes); }
 
+  /// Colour classes are tested 8 at a time: class k is bit k % 8 of group k / 8.
+  int class_groups() const { return static_cast<int>(groups_.size()); }
+  /// The class bits of BGR 8UC3 pixels (any shape), one 8UC1 image per group: what detect
+  /// computes for them.
+  void classify_bgr(const cv::Mat& bgr, std::vector<cv::Mat>& bits) const;
+  /// The colour classes: red, green, then the robots' colours in config order.
+  const std::vector<HsvRange>& classes() const { return classes_; }
+
  private:
   /// Up to 8 colour classes tested in one pass: bit k of h[H] & s[S] & v[V] = class k.
   struct ClassGroup {
@@ -132,12 +151,34 @@ class Detector {
   ObserverConfig config_;
   DetectorOptions options_;
   std::vector<ClassGroup> groups_;  ///< class k lives in group k / 8, bit k % 8
+  std::vector<HsvRange> classes_;   ///< red, green, then the robots' colours
   bool coarse_ = false;             ///< this frame was classified at half resolution
+  cv::Rect extent_;                 ///< the half-resolution bits are zero outside it
   cv::Mat small_, hsv_, mask_, roi_bgr_, roi_hsv_, roi_bits_;
   std::vector<cv::Mat> bits_;  ///< per group, for the current frame
   std::vector<std::vector<cv::Point>> contours_;
   MarkerSizeMap sizes_;
   MarkerLabels labels_;
+};
+
+/// Which noise-free colours a noise of at most `up` above and `down` below each channel may
+/// carry into one of a detector's colour classes. A sound bound: value, saturation and hue
+/// intervals over the box of noisy colours, one level of slack for OpenCV's rounding; false
+/// means no draw of the noise can put the colour in any class.
+class NoisyClasses {
+ public:
+  NoisyClasses(const Detector& detector, int up, int down);
+  /// `bgr`: one pixel's three bytes.
+  bool may_be_classified(const std::uint8_t* bgr) const;
+
+ private:
+  struct Class {
+    HsvRange range;
+    std::array<int, 182> hues_below{};  ///< hues_below[h]: how many of 0 .. h - 1 are in range
+  };
+  bool any_hue(const Class& c, int h_lo, int h_hi) const;
+  std::vector<Class> classes_;
+  int up_, down_;
 };
 
 /// Splits one red blob that holds two markers along its principal axis. `expected_area_px2` is

@@ -3,7 +3,9 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <memory>
+#include <vector>
 
 #include <opencv2/core.hpp>
 
@@ -74,6 +76,21 @@ class LazyOverheadFrame {
   void region(const cv::Rect& r, cv::Mat& out) const;
   /// The whole frame.
   void whole(cv::Mat& out) const;
+  /// half()'s size.
+  cv::Size half_size() const;
+
+  /// Whether the noise is added lazily (not with blur, not without noise), and the largest
+  /// change it makes to a channel, upwards and downwards.
+  bool lazy_noise() const;
+  int noise_up() const;
+  int noise_down() const;
+  /// With lazy noise: the half-resolution samples whose noise-free colour (BGR bytes)
+  /// `marks` accepts, at (x, y) of half(), and their noisy values there (1 × n, BGR 8UC3);
+  /// `extent` bounds them. Which samples are marked is kept between frames and asked again
+  /// only where the frame changed; a different `key` (one per test) asks everywhere. False
+  /// without lazy noise.
+  bool half_candidates(const void* key, const std::function<bool(const std::uint8_t*)>& marks,
+                       std::vector<cv::Point>& at, cv::Mat& values, cv::Rect& extent) const;
 
  private:
   friend class SceneRenderer;

@@ -1,0 +1,38 @@
+// The renderer's lazy Observer frame as the detector's pixel source: the sensor noise is added
+// only to the pixels the detector reads, and the half-resolution samples are converted to
+// colour classes only where some draw of the noise could put one in a class.
+#pragma once
+
+#include <cstdint>
+#include <optional>
+#include <vector>
+
+#include <opencv2/core.hpp>
+
+#include "coop/observer/detector.hpp"
+#include "coop/sim/render/scene_renderer.hpp"
+
+namespace coop::trial {
+
+class LazySource final : public observer::FrameSource {
+ public:
+  /// `classes` keeps the detector's bound between frames (made on first use): one per
+  /// detector and renderer. Both must outlive this.
+  LazySource(const sim::render::LazyOverheadFrame& frame,
+             std::optional<observer::NoisyClasses>& classes)
+      : frame_(frame), noisy_(classes) {}
+  cv::Size size() const override { return frame_.size(); }
+  void half(cv::Mat& out) override { frame_.half(out); }
+  void region(const cv::Rect& r, cv::Mat& out) override { frame_.region(r, out); }
+  bool half_classes(const observer::Detector& detector, std::vector<cv::Mat>& bits,
+                    cv::Rect& extent) override;
+
+ private:
+  const sim::render::LazyOverheadFrame& frame_;
+  std::optional<observer::NoisyClasses>& noisy_;
+  std::vector<cv::Point> at_;
+  cv::Mat values_;
+  std::vector<cv::Mat> classes_;
+};
+
+}  // namespace coop::trial
