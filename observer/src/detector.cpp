@@ -200,15 +200,16 @@ std::vector<Detector::Fragment> Detector::fragments_of(FrameSource& source, int 
   const int group = cls / 8;
   const cv::Scalar bit(1 << (cls % 8));
   std::vector<Fragment> frags;
-  if (extent_.empty()) return frags;
-  // Outside extent_ every bit is zero: the contours there are the whole image's.
-  cv::bitwise_and(bits_[static_cast<std::size_t>(group)](extent_), bit, mask_);
+  const cv::Rect extent = extents_[static_cast<std::size_t>(cls)];
+  if (extent.empty()) return frags;
+  // Outside the extent the class's bits are zero: the contours there are the whole image's.
+  cv::bitwise_and(bits_[static_cast<std::size_t>(group)](extent), bit, mask_);
   if (!coarse_) {
-    add_fragments(mask_, extent_.tl(), frags);
+    add_fragments(mask_, extent.tl(), frags);
     return frags;
   }
   contours_.clear();
-  cv::findContours(mask_, contours_, cv::RETR_EXTERNAL, cv::CHAIN_APPROX_SIMPLE, extent_.tl());
+  cv::findContours(mask_, contours_, cv::RETR_EXTERNAL, cv::CHAIN_APPROX_SIMPLE, extent.tl());
   std::vector<cv::Rect> windows;
   for (const auto& c : contours_) {
     const cv::Rect r = cv::boundingRect(c);
@@ -321,7 +322,7 @@ Detections Detector::detect(const cv::Mat& bgr, std::uint32_t seq, double stamp_
 Detections Detector::detect(FrameSource& source, std::uint32_t seq, double stamp_s) {
   const cv::Size size = source.size();
   coarse_ = options_.coarse_to_fine && size.width >= 32 && size.height >= 32;
-  if (!coarse_ || !source.half_classes(*this, bits_, extent_)) {
+  if (!coarse_ || !source.half_classes(*this, bits_, extents_)) {
     if (coarse_)
       source.half(small_);
     else
@@ -329,7 +330,7 @@ Detections Detector::detect(FrameSource& source, std::uint32_t seq, double stamp
     cv::cvtColor(small_, hsv_, cv::COLOR_BGR2HSV);
     for (std::size_t g = 0; g < groups_.size(); ++g)
       classify(hsv_, static_cast<int>(g), bits_[g]);
-    extent_ = cv::Rect(cv::Point(0, 0), hsv_.size());
+    extents_.assign(classes_.size(), cv::Rect(cv::Point(0, 0), hsv_.size()));
   }
 
   Detections d;

@@ -7,6 +7,7 @@ endif()
 find_package(Threads REQUIRED)
 coop_add_test(observer_test
   SOURCES detector_test.cpp split_test.cpp board_test.cpp calibration_test.cpp metrics_test.cpp
+          noisy_classes_test.cpp
   LIBS coop::observer Threads::Threads)
 
 if(TARGET coop-observe AND TARGET coop-calibrate)

@@ -238,17 +238,25 @@ void SensorNoise::apply_half(const cv::Mat& src, const cv::Rect& window, cv::Mat
   }
 }
 
-void SensorNoise::apply_points(const cv::Mat& src, const cv::Rect& window,
-                               const std::vector<cv::Point>& at, cv::Mat& dst) const {
+void SensorNoise::apply_half_points(const cv::Mat& src, const cv::Rect& window,
+                                    const std::vector<cv::Point>& at, cv::Mat& dst) const {
   dst.create(1, static_cast<int>(at.size()), CV_8UC3);
   std::uint8_t* d = dst.ptr<std::uint8_t>(0);
-  for (const cv::Point& p : at) {
-    const int x = window.x + p.x, y = window.y + p.y;
-    const std::uint8_t* s = src.ptr<std::uint8_t>(p.y) + 3 * p.x;
-    const std::uint8_t* plus = plus_.ptr<std::uint8_t>(y) + 3 * x;
-    const std::uint8_t* minus = minus_.ptr<std::uint8_t>(y) + 3 * x;
-    for (int c = 0; c < 3; ++c, ++d)
-      *d = static_cast<std::uint8_t>(std::max(0, std::min(255, s[c] + plus[c]) - minus[c]));
+  std::vector<std::uint8_t> run;
+  // Runs of neighbouring samples in a row through the vector add, as apply_half does.
+  for (std::size_t i = 0; i < at.size();) {
+    std::size_t j = i + 1;
+    while (j < at.size() && at[j].y == at[i].y && at[j].x == at[j - 1].x + 1) ++j;
+    const int y = 2 * at[i].y, x = 2 * at[i].x;
+    const int n = 6 * static_cast<int>(j - i - 1) + 3;
+    run.resize(static_cast<std::size_t>(n));
+    add_row(src.ptr<std::uint8_t>(y) + 3 * x, window.y + y, 3 * (window.x + x), n, run.data());
+    for (int k = 0; k < n; k += 6, d += 3) {
+      d[0] = run[static_cast<std::size_t>(k)];
+      d[1] = run[static_cast<std::size_t>(k) + 1];
+      d[2] = run[static_cast<std::size_t>(k) + 2];
+    }
+    i = j;
   }
 }
 

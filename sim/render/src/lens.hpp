@@ -69,9 +69,10 @@ class SensorNoise {
   /// What apply with `window` gives at src's pixels (2x, 2y), into dst (half size, rounded as
   /// cv::resize rounds).
   void apply_half(const cv::Mat& src, const cv::Rect& window, cv::Mat& dst) const;
-  /// What apply with `window` gives at src's pixels `at`, into dst (1 × at.size()).
-  void apply_points(const cv::Mat& src, const cv::Rect& window, const std::vector<cv::Point>& at,
-                    cv::Mat& dst) const;
+  /// What apply_half with `window` gives at half-size points `at` (pixels (2x, 2y) of src),
+  /// into dst (1 × at.size()).
+  void apply_half_points(const cv::Mat& src, const cv::Rect& window,
+                         const std::vector<cv::Point>& at, cv::Mat& dst) const;
   /// The largest change the field makes to a channel, upwards and downwards.
   int up() const { return up_; }
   int down() const { return down_; }

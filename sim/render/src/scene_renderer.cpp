@@ -542,28 +542,18 @@ int LazyOverheadFrame::noise_down() const {
 
 bool LazyOverheadFrame::half_candidates(const void* key,
                                         const std::function<bool(const std::uint8_t*)>& marks,
-                                        std::vector<cv::Point>& at, cv::Mat& values,
-                                        cv::Rect& extent) const {
+                                        std::vector<cv::Point>& at, cv::Mat& values) const {
   auto& m = *renderer_->impl_;
   if (!m.lazy_noise) return false;
   m.update_candidates(key, marks);
   at.clear();
-  int x0 = INT32_MAX, x1 = -1, y0 = -1, y1 = -1;
   for (int y = 0; y < m.cand.marked.rows; ++y) {
     if (m.cand.row_marks[static_cast<std::size_t>(y)] == 0) continue;
-    if (y0 < 0) y0 = y;
-    y1 = y;
     const std::uint8_t* mark = m.cand.marked.ptr<std::uint8_t>(y);
-    for (int x = 0; x < m.cand.marked.cols; ++x) {
-      if (!mark[x]) continue;
-      at.emplace_back(2 * x, 2 * y);  // full resolution for the noise, halved below
-      x0 = std::min(x0, x);
-      x1 = std::max(x1, x);
-    }
+    for (int x = 0; x < m.cand.marked.cols; ++x)
+      if (mark[x]) at.emplace_back(x, y);
   }
-  extent = y0 < 0 ? cv::Rect() : cv::Rect(x0, y0, x1 - x0 + 1, y1 - y0 + 1);
-  m.noise_field->apply_points(m.bgr, m.lazy_window, at, values);
-  for (cv::Point& p : at) p /= 2;
+  m.noise_field->apply_half_points(m.bgr, m.lazy_window, at, values);
   return true;
 }
 

@@ -84,12 +84,12 @@ class FrameSource {
   /// size.
   virtual void half(cv::Mat& out) = 0;
   /// Optional: half()'s class bits as `detector` classifies them (Detector::classify_bgr), one
-  /// 8UC1 image of half()'s size per class group, all bits outside `extent` zero. A source
-  /// that knows most pixels cannot be in any class (the simulator, from its noise-free frame)
-  /// converts only the others. False: the detector converts half() itself.
+  /// 8UC1 image of half()'s size per class group, and per class a rectangle outside which its
+  /// bit is zero. A source that knows most pixels cannot be in any class (the simulator, from
+  /// its noise-free frame) converts only the others. False: the detector converts half().
   virtual bool half_classes(const Detector& detector, std::vector<cv::Mat>& bits,
-                            cv::Rect& extent) {
-    (void)detector, (void)bits, (void)extent;
+                            std::vector<cv::Rect>& extents) {
+    (void)detector, (void)bits, (void)extents;
     return false;
   }
   /// The frame's pixels in `r` (inside the frame), BGR 8UC3; `out` may share the frame's memory.
@@ -153,7 +153,7 @@ class Detector {
   std::vector<ClassGroup> groups_;  ///< class k lives in group k / 8, bit k % 8
   std::vector<HsvRange> classes_;   ///< red, green, then the robots' colours
   bool coarse_ = false;             ///< this frame was classified at half resolution
-  cv::Rect extent_;                 ///< the half-resolution bits are zero outside it
+  std::vector<cv::Rect> extents_;   ///< per class: its bits are zero outside
   cv::Mat small_, hsv_, mask_, roi_bgr_, roi_hsv_, roi_bits_;
   std::vector<cv::Mat> bits_;  ///< per group, for the current frame
   std::vector<std::vector<cv::Point>> contours_;

@@ -25,7 +25,7 @@ class LazySource final : public observer::FrameSource {
   void half(cv::Mat& out) override { frame_.half(out); }
   void region(const cv::Rect& r, cv::Mat& out) override { frame_.region(r, out); }
   bool half_classes(const observer::Detector& detector, std::vector<cv::Mat>& bits,
-                    cv::Rect& extent) override;
+                    std::vector<cv::Rect>& extents) override;
 
  private:
   const sim::render::LazyOverheadFrame& frame_;

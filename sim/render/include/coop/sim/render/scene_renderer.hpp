@@ -86,11 +86,11 @@ class LazyOverheadFrame {
   int noise_down() const;
   /// With lazy noise: the half-resolution samples whose noise-free colour (BGR bytes)
   /// `marks` accepts, at (x, y) of half(), and their noisy values there (1 × n, BGR 8UC3);
-  /// `extent` bounds them. Which samples are marked is kept between frames and asked again
+  /// Which samples are marked is kept between frames and asked again
   /// only where the frame changed; a different `key` (one per test) asks everywhere. False
   /// without lazy noise.
   bool half_candidates(const void* key, const std::function<bool(const std::uint8_t*)>& marks,
-                       std::vector<cv::Point>& at, cv::Mat& values, cv::Rect& extent) const;
+                       std::vector<cv::Point>& at, cv::Mat& values) const;
 
  private:
   friend class SceneRenderer;

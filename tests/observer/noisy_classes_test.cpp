@@ -1,0 +1,91 @@
+// The bound that lets the simulator skip converting most pixels: a colour NoisyClasses calls
+// safe must not reach any colour class under any draw of the noise. Checked exhaustively over
+// each colour's box of noisy colours, through OpenCV's own conversion (Detector::classify_bgr).
+#include <gtest/gtest.h>
+
+#include <random>
+#include <vector>
+
+#include <opencv2/core.hpp>
+
+#include "coop/observer/detector.hpp"
+
+namespace coop::observer {
+namespace {
+
+ObserverConfig lab_config() {
+  ObserverConfig c;
+  c.robot_colours = {{0, HsvRange{105, 135, 120, 255, 70, 255}},
+                     {1, HsvRange{145, 165, 120, 255, 70, 255}}};
+  return c;
+}
+
+// Every colour within [c - down, c + up] per channel (clamped to 0..255), BGR, one row.
+cv::Mat noisy_box(const cv::Vec3b& c, int up, int down) {
+  std::vector<cv::Vec3b> out;
+  for (int b = std::max(0, c[0] - down); b <= std::min(255, c[0] + up); ++b)
+    for (int g = std::max(0, c[1] - down); g <= std::min(255, c[1] + up); ++g)
+      for (int r = std::max(0, c[2] - down); r <= std::min(255, c[2] + up); ++r)
+        out.emplace_back(b, g, r);
+  return cv::Mat(out, true).reshape(3, 1);
+}
+
+bool any_class(const Detector& d, const cv::Mat& bgr) {
+  std::vector<cv::Mat> bits;
+  d.classify_bgr(bgr, bits);
+  for (const cv::Mat& b : bits)
+    if (cv::countNonZero(b) > 0) return true;
+  return false;
+}
+
+void check_sound(const ObserverConfig& config, int up, int down, int colours) {
+  const Detector d(config);
+  const NoisyClasses bound(d, up, down);
+  std::mt19937 rng(7);
+  std::uniform_int_distribution<int> byte(0, 255);
+  int safe = 0, unsafe = 0;
+  for (int i = 0; i < colours; ++i) {
+    const cv::Vec3b c(byte(rng), byte(rng), byte(rng));
+    const bool may = bound.may_be_classified(&c[0]);
+    const bool reached = any_class(d, noisy_box(c, up, down));
+    if (reached) EXPECT_TRUE(may) << "colour BGR " << c << " reaches a class but was called safe";
+    (may ? unsafe : safe) += 1;
+  }
+  // The bound is of use: most random colours are far from every class, or safely inside one
+  // is not asked for; either way a good share must be called safe.
+  EXPECT_GT(safe, colours / 5);
+  EXPECT_GT(unsafe, 0);
+}
+
+TEST(NoisyClasses, NoColourCalledSafeReachesAClass) {
+  check_sound(lab_config(), 10, 10, 3000);
+  check_sound(lab_config(), 3, 6, 3000);
+}
+
+TEST(NoisyClasses, SoundForWideAndWrappingRanges) {
+  ObserverConfig c = lab_config();
+  c.red = HsvRange{160, 25, 60, 255, 40, 255};
+  c.green = HsvRange{30, 95, 0, 255, 0, 255};  // takes greys too: diff 0 is possible
+  check_sound(c, 5, 5, 3000);
+}
+
+// Colours just around the thresholds (the floor, the box, the walls of the lab files), where a
+// loose bound would err.
+TEST(NoisyClasses, SoundNearTheThresholds) {
+  const Detector d(lab_config());
+  const NoisyClasses bound(d, 10, 10);
+  for (const cv::Vec3b c : {cv::Vec3b(125, 140, 150), cv::Vec3b(96, 140, 176),
+                            cv::Vec3b(70, 90, 100), cv::Vec3b(50, 180, 210),
+                            cv::Vec3b(25, 20, 200), cv::Vec3b(60, 220, 40)}) {
+    for (int db = -12; db <= 12; db += 3) {
+      const cv::Vec3b p(cv::saturate_cast<std::uint8_t>(c[0] + db), c[1],
+                        cv::saturate_cast<std::uint8_t>(c[2] - db));
+      if (any_class(d, noisy_box(p, 10, 10))) EXPECT_TRUE(bound.may_be_classified(&p[0])) << p;
+    }
+  }
+  const cv::Vec3b floor(125, 140, 150);
+  EXPECT_FALSE(bound.may_be_classified(&floor[0]));  // the lab floor: never a class
+}
+
+}  // namespace
+}  // namespace coop::observer
