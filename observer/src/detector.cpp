@@ -328,8 +328,7 @@ Detections Detector::detect(FrameSource& source, std::uint32_t seq, double stamp
     else
       source.region(cv::Rect(cv::Point(0, 0), size), small_);
     cv::cvtColor(small_, hsv_, cv::COLOR_BGR2HSV);
-    for (std::size_t g = 0; g < groups_.size(); ++g)
-      classify(hsv_, static_cast<int>(g), bits_[g]);
+    for (std::size_t g = 0; g < groups_.size(); ++g) classify(hsv_, static_cast<int>(g), bits_[g]);
     extents_.assign(classes_.size(), cv::Rect(cv::Point(0, 0), hsv_.size()));
   }
 
@@ -402,8 +401,10 @@ bool NoisyClasses::may_be_classified(const std::uint8_t* bgr) const {
       continue;
     }
     const int n_lo = lo[a] - b_hi, n_hi = a_hi - lo[b];
-    const double q_lo = std::min(static_cast<double>(n_lo) / d_lo, static_cast<double>(n_lo) / d_hi);
-    const double q_hi = std::max(static_cast<double>(n_hi) / d_lo, static_cast<double>(n_hi) / d_hi);
+    const double q_lo =
+        std::min(static_cast<double>(n_lo) / d_lo, static_cast<double>(n_lo) / d_hi);
+    const double q_hi =
+        std::max(static_cast<double>(n_hi) / d_lo, static_cast<double>(n_hi) / d_hi);
     h_lo[m] = 60 * m + static_cast<int>(std::floor(30.0 * std::max(-1.0, q_lo))) - 1;
     h_hi[m] = 60 * m + static_cast<int>(std::ceil(30.0 * std::min(1.0, q_hi))) + 1;
   }

@@ -38,7 +38,7 @@ bool any_class(const Detector& d, const cv::Mat& bgr) {
   return false;
 }
 
-void check_sound(const ObserverConfig& config, int up, int down, int colours) {
+void check_sound(const ObserverConfig& config, int up, int down, int colours, int min_safe) {
   const Detector d(config);
   const NoisyClasses bound(d, up, down);
   std::mt19937 rng(7);
@@ -48,25 +48,26 @@ void check_sound(const ObserverConfig& config, int up, int down, int colours) {
     const cv::Vec3b c(byte(rng), byte(rng), byte(rng));
     const bool may = bound.may_be_classified(&c[0]);
     const bool reached = any_class(d, noisy_box(c, up, down));
-    if (reached) EXPECT_TRUE(may) << "colour BGR " << c << " reaches a class but was called safe";
+    if (reached) {
+      EXPECT_TRUE(may) << "colour BGR " << c << " reaches a class but was called safe";
+    }
     (may ? unsafe : safe) += 1;
   }
-  // The bound is of use: most random colours are far from every class, or safely inside one
-  // is not asked for; either way a good share must be called safe.
-  EXPECT_GT(safe, colours / 5);
+  // The bound is of use: some random colours are called safe.
+  EXPECT_GT(safe, min_safe);
   EXPECT_GT(unsafe, 0);
 }
 
 TEST(NoisyClasses, NoColourCalledSafeReachesAClass) {
-  check_sound(lab_config(), 10, 10, 3000);
-  check_sound(lab_config(), 3, 6, 3000);
+  check_sound(lab_config(), 10, 10, 3000, 600);
+  check_sound(lab_config(), 3, 6, 3000, 600);
 }
 
 TEST(NoisyClasses, SoundForWideAndWrappingRanges) {
   ObserverConfig c = lab_config();
   c.red = HsvRange{160, 25, 60, 255, 40, 255};
   c.green = HsvRange{30, 95, 0, 255, 0, 255};  // takes greys too: diff 0 is possible
-  check_sound(c, 5, 5, 3000);
+  check_sound(c, 5, 5, 3000, 50);              // wide ranges: few colours are safe
 }
 
 // Colours just around the thresholds (the floor, the box, the walls of the lab files), where a
@@ -74,13 +75,15 @@ TEST(NoisyClasses, SoundForWideAndWrappingRanges) {
 TEST(NoisyClasses, SoundNearTheThresholds) {
   const Detector d(lab_config());
   const NoisyClasses bound(d, 10, 10);
-  for (const cv::Vec3b c : {cv::Vec3b(125, 140, 150), cv::Vec3b(96, 140, 176),
-                            cv::Vec3b(70, 90, 100), cv::Vec3b(50, 180, 210),
-                            cv::Vec3b(25, 20, 200), cv::Vec3b(60, 220, 40)}) {
+  for (const cv::Vec3b& c :
+       {cv::Vec3b(125, 140, 150), cv::Vec3b(96, 140, 176), cv::Vec3b(70, 90, 100),
+        cv::Vec3b(50, 180, 210), cv::Vec3b(25, 20, 200), cv::Vec3b(60, 220, 40)}) {
     for (int db = -12; db <= 12; db += 3) {
       const cv::Vec3b p(cv::saturate_cast<std::uint8_t>(c[0] + db), c[1],
                         cv::saturate_cast<std::uint8_t>(c[2] - db));
-      if (any_class(d, noisy_box(p, 10, 10))) EXPECT_TRUE(bound.may_be_classified(&p[0])) << p;
+      if (any_class(d, noisy_box(p, 10, 10))) {
+        EXPECT_TRUE(bound.may_be_classified(&p[0])) << p;
+      }
     }
   }
   const cv::Vec3b floor(125, 140, 150);

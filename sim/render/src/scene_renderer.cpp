@@ -116,8 +116,8 @@ struct SceneRenderer::Impl {
   // changed since they were looked at.
   struct Candidates {
     const void* key = nullptr;
-    cv::Mat marked;               // 8UC1, half size
-    std::vector<int> row_marks;   // marked samples per row
+    cv::Mat marked;              // 8UC1, half size
+    std::vector<int> row_marks;  // marked samples per row
     std::vector<cv::Rect> changed;
     bool all_changed = true;
   } cand;

@@ -1,7 +1,7 @@
 #include "overhead_observer.hpp"
 
-#include "coop/trial/trial_metrics.hpp"
 #include "coop/trial/lazy_source.hpp"
+#include "coop/trial/trial_metrics.hpp"
 #include "loop_parts.hpp"
 
 namespace coop::trial {
