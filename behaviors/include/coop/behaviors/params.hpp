@@ -27,7 +27,9 @@ struct BehaviorParams {
   double creep_speed_mps = 0.02;       ///< REPOSITION creep speed
   double turn_speed_mps = 0.04;        ///< wheel speed when turning in place
   double steer_gain = 0.6;             ///< APPROACH Braitenberg bias, fraction of cruise speed
-  double jerk_pulse_s = 0.3;           ///< length of one JERK wheel pulse
+  /// Length of one JERK wheel pulse. Under the Khepera's speed-profile ramp (0.20 m/s²) a
+  /// ±turn_speed_mps swing takes 0.4 s: a shorter pulse never reverses the wheels.
+  double jerk_pulse_s = 0.4;
   int jerk_pulses = 4;                 ///< pulses in one JERK
   double search_probe_s = 1.0;         ///< SEARCH: heading probe drive time
   double search_drive_s = 4.0;         ///< SEARCH: forward leg time
