@@ -7,12 +7,8 @@
 namespace coop {
 namespace {
 
+using test::pushing;
 using test::Rig;
-
-bool pushing(const Rig& rig) {
-  const mock::WheelCommand w = rig.robot.wheels();
-  return w.left_mps == rig.params.push_speed_mps && w.right_mps == rig.params.push_speed_mps;
-}
 
 // Docked, aligned (Δ = 0: the goal straight above the box's middle), the peer WAITING, the
 // fallback on, waiting to push.

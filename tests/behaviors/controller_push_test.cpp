@@ -8,6 +8,7 @@
 namespace coop {
 namespace {
 
+using test::pushing;
 using test::Rig;
 
 // With the rig's markers at (400, 300), (600, 300) and the goal at (500 + s, 100):
@@ -16,12 +17,6 @@ constexpr double kShiftAligned = 0.0;
 constexpr double kShiftSmall = 60.0;
 constexpr double kShiftMid = 50.0;
 constexpr double kShiftLarge = 100.0;
-
-bool pushing(const Rig& rig) {
-  const mock::WheelCommand w = rig.robot.wheels();
-  const double v = rig.params.push_speed_mps;
-  return w.left_mps == v && w.right_mps == v;
-}
 
 // Docked at the box with the given goal shift, ticked into ALIGN BOX.
 void start_aligning(Rig& rig, double shift_px) {

@@ -10,12 +10,8 @@
 namespace coop {
 namespace {
 
+using test::pushing;
 using test::Rig;
-
-bool pushing(const Rig& rig) {
-  const mock::WheelCommand w = rig.robot.wheels();
-  return w.left_mps == rig.params.push_speed_mps && w.right_mps == rig.params.push_speed_mps;
-}
 
 // Robots 1..n ticked in lockstep; after each tick every robot hears every started robot's last
 // flag and vote (a perfect link). A robot not started yet is not heard at all.

@@ -95,5 +95,12 @@ inline void set_docked(mock::MockRobot& robot) {
   robot.set_front_ir(980, 1000, 975);
 }
 
+/// Both wheels at the push speed: an ALIGN or COOPERATIVE push is on.
+inline bool pushing(const Rig& rig) {
+  const mock::WheelCommand w = rig.robot.wheels();
+  const double v = rig.params.push_speed_mps;
+  return w.left_mps == v && w.right_mps == v;
+}
+
 }  // namespace test
 }  // namespace coop
