@@ -1,6 +1,7 @@
 // Bumps: a robot whose centre enters one is held until it jerks free.
 #include <gtest/gtest.h>
 
+#include "coop/behaviors/params.hpp"
 #include "world_test_util.hpp"
 
 namespace coop::sim {
@@ -86,6 +87,41 @@ TEST(Bump, RobotsElsewhereAreFree) {
   run(w, 5.0);
   EXPECT_FALSE(w.snapshot().robots[0].trapped);
   EXPECT_GT(w.snapshot().robots[0].pose.y, 1.6);
+}
+
+// Drive onto the bump, stop, back off against the hold (the BACKOFFs before a JERK), then one
+// JERK as behaviors/src/controller_states.cpp drives it: alternate turns in place.
+bool freed_by_one_jerk(double hold_force_n, const BehaviorParams& p) {
+  Scenario s = bump_scenario();
+  s.floor.bumps[0].hold_force_n = hold_force_n;
+  World w(s, 1);
+  w.set_wheel_speeds(0, 0.1, 0.1);
+  run(w, 4.0);
+  EXPECT_TRUE(w.snapshot().robots[0].trapped);
+  w.set_wheel_speeds(0, 0.0, 0.0);
+  run(w, 2.0);
+  w.set_wheel_speeds(0, -p.cruise_speed_mps, -p.cruise_speed_mps);
+  run(w, 1.0);
+  EXPECT_TRUE(w.snapshot().robots[0].trapped);
+  for (int i = 0; i < p.jerk_pulses; ++i) {
+    const double v = i % 2 == 0 ? p.turn_speed_mps : -p.turn_speed_mps;
+    w.set_wheel_speeds(0, -v, v);
+    run(w, p.jerk_pulse_s);
+  }
+  return !w.snapshot().robots[0].trapped;
+}
+
+// The behaviour's JERK, with its default pulse and speed, frees a robot from every bump a lab
+// file draws (1.5–3.0 N): the pulse outlasts the speed-profile ramp's swing.
+TEST(Bump, TheDefaultJerkFreesARobotFromTheStrongestEscapableBump) {
+  const BehaviorParams p;
+  for (double hold : {1.5, 2.25, 3.0}) EXPECT_TRUE(freed_by_one_jerk(hold, p)) << hold << " N";
+}
+
+TEST(Bump, JerkPulsesShorterThanTheRampsSwingNeverReverseTheWheels) {
+  BehaviorParams p;
+  p.jerk_pulse_s = 0.3;  // the old default: the set-points swing only to +0.02 m/s
+  EXPECT_FALSE(freed_by_one_jerk(1.5, p));
 }
 
 }  // namespace
