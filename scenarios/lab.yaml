@@ -73,3 +73,4 @@ behavior:
   creep_speed_mps: 0.04         # REPOSITION's last centimetres (docs/calibration.md, 11)
   backoff_after_push: 1         # re-dock after every push (docs/behaviors.md, "After a push")
   backoff_distance_m: 0.10      # back out of I_min's range, so APPROACH re-aims at the marker (docs/calibration.md)
+  backoff_look_m: 0.15          # no red there: reverse on until the box's end is in the lens (docs/behaviors.md)

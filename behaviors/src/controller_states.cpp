@@ -396,17 +396,38 @@ void Backoff::enter(StateContext& c, double now_s, bool resuming) {
   const double speed = std::max(p.cruise_speed_mps, 1e-6);
   c.drive(-p.cruise_speed_mps, -p.cruise_speed_mps);
   end_s_ = now_s + p.backoff_distance_m / speed;
+  look_end_s_ = end_s_ + p.backoff_look_m / speed;
 }
 
 Next Backoff::tick(StateContext& c, double now_s) {
+  const BehaviorParams& p = c.params();
   if (now_s < end_s_) return stay();
-  c.drive(0.0, 0.0);
-  if (c.backoff_streak >= c.params().backoff_stuck_count) {
+  if (c.backoff_streak >= p.backoff_stuck_count) {
+    c.drive(0.0, 0.0);
     c.backoff_streak = 0;
     return go_to(BehaviorState::kJerk, "stuck: backoffs in a row");
   }
-  if (c.senses().blob.seen) return red_seen(c);
+  if (c.senses().blob.seen) {
+    c.drive(0.0, 0.0);
+    return red_seen(c);
+  }
+  // Backed off to see the box again and saw no red: near the box its end can lie outside the
+  // lens (the markers at 60-90 degrees off the heading), so reverse on while looking, as long
+  // as the rear IR shows nothing behind.
+  if (now_s < look_end_s_ && clear_behind(c)) {
+    c.drive(-p.cruise_speed_mps, -p.cruise_speed_mps);
+    return stay();
+  }
+  c.drive(0.0, 0.0);
   return go_to(BehaviorState::kSearch, "backed off, no red");
+}
+
+bool Backoff::clear_behind(const StateContext& c) const {
+  const IrReadings& ir = c.senses().ir;
+  const int behind =
+      std::max(std::max(ir.value[IrReadings::kBackLeft], ir.value[IrReadings::kBack]),
+               ir.value[IrReadings::kBackRight]);
+  return behind < c.params().min_ir_threshold;
 }
 
 void Jerk::enter(StateContext& c, double now_s, bool /*resuming*/) {

@@ -27,6 +27,7 @@ const BehaviorParamInfo kTable[] = {
     COOP_REAL(reposition_timeout_s, 0.0, 600.0, "reposition timeout, s"),
     COOP_REAL(approach_timeout_s, 0.0, 600.0, "approach timeout, s"),
     COOP_REAL(backoff_distance_m, 0.0, 1.0, "backoff distance, m"),
+    COOP_REAL(backoff_look_m, 0.0, 1.0, "backoff: farther reverse while no red is seen, m"),
     COOP_REAL(cruise_speed_mps, 0.0, kKh4MaxSpeedMps, "cruise speed, m/s"),
     COOP_REAL(push_speed_mps, 0.0, kKh4MaxSpeedMps, "push speed, m/s"),
     COOP_REAL(creep_speed_mps, 0.0, kKh4MaxSpeedMps, "creep speed, m/s"),

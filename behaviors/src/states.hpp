@@ -118,13 +118,17 @@ class CooperativePush : public State {
   PushSettle settle_;
 };
 
+/// BACKOFF: reverse backoff_distance_m; no red then, reverse on (backoff_look_m) until red shows.
 class Backoff : public State {
  public:
   void enter(StateContext& c, double now_s, bool resuming) override;
   Next tick(StateContext& c, double now_s) override;
 
  private:
-  double end_s_ = 0.0;
+  bool clear_behind(const StateContext& c) const;
+
+  double end_s_ = 0.0;       ///< backoff_distance_m reversed
+  double look_end_s_ = 0.0;  ///< backoff_look_m farther reversed: give up looking
 };
 
 /// GO AROUND BOX: IR wall following around the box to the side away from the goal.

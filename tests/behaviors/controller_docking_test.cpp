@@ -265,6 +265,67 @@ TEST(Backoff, ReversesTheBackoffDistance) {
   EXPECT_EQ(rig.state(), BehaviorState::kSearch);  // nothing red in view
 }
 
+/// Ticks BACKOFF until it hands over; returns how far the robot reversed. `red_after_m`: the
+/// eye shows red once the robot has reversed this far (negative: never).
+double reverse_until_handover(Rig& rig, double red_after_m) {
+  double reversed_m = 0.0;
+  while (rig.state() == BehaviorState::kBackoff && rig.now_s < 10.0) {
+    if (red_after_m >= 0.0 && reversed_m >= red_after_m) {
+      rig.robot.set_frame(test::red_patch_frame(86, 106));
+    }
+    rig.tick();
+    const mock::WheelCommand w = rig.robot.wheels();
+    reversed_m -= 0.5 * (w.left_mps + w.right_mps) * rig.dt_s;
+  }
+  return reversed_m;
+}
+
+TEST(Backoff, NoRedAtTheBackoffDistanceReversesOnUntilRedShows) {
+  Rig rig;
+  rig.params.backoff_distance_m = 0.10;
+  rig.params.backoff_look_m = 0.15;
+  rig.start(BehaviorState::kBackoff);
+  const double step_m = rig.params.cruise_speed_mps * rig.dt_s;
+  const double reversed_m = reverse_until_handover(rig, 0.16);
+  EXPECT_EQ(rig.state(), BehaviorState::kApproach);
+  EXPECT_EQ(rig.last_transition().stimulus, "red seen");
+  // It stopped looking as soon as the red showed (a frame read takes a tick), not at the limit.
+  EXPECT_GT(reversed_m, 0.16 - step_m);
+  EXPECT_LT(reversed_m, 0.16 + 3.0 * step_m);
+  EXPECT_EQ(rig.robot.wheels().left_mps, 0.0);
+}
+
+TEST(Backoff, LooksAtMostBackoffLookFartherThenSearches) {
+  Rig rig;
+  rig.params.backoff_distance_m = 0.10;
+  rig.params.backoff_look_m = 0.15;
+  rig.start(BehaviorState::kBackoff);
+  const double reversed_m = reverse_until_handover(rig, -1.0);
+  EXPECT_EQ(rig.state(), BehaviorState::kSearch);
+  EXPECT_NEAR(reversed_m, 0.25, 2.0 * rig.params.cruise_speed_mps * rig.dt_s);
+}
+
+TEST(Backoff, SomethingBehindEndsTheLookAtTheBackoffDistance) {
+  Rig rig;
+  rig.params.backoff_distance_m = 0.10;
+  rig.params.backoff_look_m = 0.15;
+  rig.robot.set_ir(IrReadings::kBack, 600);  // the peer or a wall a few cm behind
+  rig.start(BehaviorState::kBackoff);
+  const double reversed_m = reverse_until_handover(rig, -1.0);
+  EXPECT_EQ(rig.state(), BehaviorState::kSearch);
+  EXPECT_NEAR(reversed_m, 0.10, 2.0 * rig.params.cruise_speed_mps * rig.dt_s);
+}
+
+TEST(Backoff, RedInViewAtTheBackoffDistanceStopsThere) {
+  Rig rig;
+  rig.params.backoff_distance_m = 0.10;
+  rig.params.backoff_look_m = 0.15;
+  rig.start(BehaviorState::kBackoff);
+  const double reversed_m = reverse_until_handover(rig, 0.0);
+  EXPECT_EQ(rig.state(), BehaviorState::kApproach);
+  EXPECT_NEAR(reversed_m, 0.10, 2.0 * rig.params.cruise_speed_mps * rig.dt_s);
+}
+
 TEST(Backoff, ThreeInARowLeadToJerk) {
   Rig rig;
   rig.params.approach_timeout_s = 1.0;

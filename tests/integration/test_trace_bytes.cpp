@@ -50,7 +50,11 @@ std::uint64_t trace_hash(const char* file, const std::vector<sim::Override>& ext
 }
 
 TEST(TraceBytes, ReferencePlatformPixelModeTracesAreMainsBytes) {
-  EXPECT_EQ(trace_hash("scenarios/exp_a.yaml"), 0xf5d8bd0238717ecdull);  // patches, arena 1
+  // BACKOFF's look for red (lab.yaml's backoff_look_m, calibration.md's fifth round) changes
+  // A's trial 1 from 8.25 s on; without it the bytes are main's before it.
+  EXPECT_EQ(trace_hash("scenarios/exp_a.yaml", {{"behavior.backoff_look_m", "0"}}),
+            0xf5d8bd0238717ecdull);
+  EXPECT_EQ(trace_hash("scenarios/exp_a.yaml"), 0xda6abcedc8774b91ull);  // patches, arena 1
   EXPECT_EQ(trace_hash("scenarios/exp_c.yaml"), 0x4ab7678695716f67ull);  // cubes, arena 2
 }
 

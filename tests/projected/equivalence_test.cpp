@@ -73,6 +73,11 @@ std::vector<WorldSnapshot> snapshots(const Scenario& sc) {
   out.push_back(start);
   Scenario fast = sc;
   fast.experiment.observer.mode = fast.eye.mode = SensingMode::kProjected;
+  // The poses are a sample for the sensing comparison, not a test of the behaviours: keep the
+  // trial that chose them before BACKOFF looked on for red (calibration.md, fifth round). Its
+  // new poses put two robot LEDs behind C's box at 31 px rendered, under min_blob_area_px
+  // projected: an area-threshold edge, reported there.
+  fast.behavior.backoff_look_m = 0.0;
   trial::TrialOptions opt;
   const trial::TrialOutput run =
       trial::run_trial(fast, opt, coop::test_support::trial_render_context());

@@ -27,6 +27,9 @@ struct BehaviorParams {
   double creep_speed_mps = 0.02;       ///< REPOSITION creep speed
   double turn_speed_mps = 0.04;        ///< wheel speed when turning in place
   double steer_gain = 0.6;             ///< APPROACH Braitenberg bias, fraction of cruise speed
+  /// BACKOFF, no red seen at backoff_distance_m: reverse up to this much farther while looking
+  /// for it (the thesis backs off "to see the box again"); 0: look only once, then SEARCH.
+  double backoff_look_m = 0.0;
   /// Length of one JERK wheel pulse. Under the Khepera's speed-profile ramp (0.20 m/s²) a
   /// ±turn_speed_mps swing takes 0.4 s: a shorter pulse never reverses the wheels.
   double jerk_pulse_s = 0.4;
