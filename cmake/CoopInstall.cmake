@@ -50,12 +50,10 @@ function(coop_install_package)
   else()
     set(COOP_FIND_DEPENDENCIES [[
 find_dependency(Threads)
-find_dependency(OpenCV COMPONENTS core imgproc imgcodecs videoio calib3d)
+find_dependency(OpenCV COMPONENTS core imgproc calib3d)
 find_dependency(box2d 2.4.1 CONFIG)
 find_dependency(yaml-cpp)
-find_dependency(nlohmann_json 3)
-find_dependency(PkgConfig)
-pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)]])
+find_dependency(nlohmann_json 3)]])
   endif()
   configure_package_config_file(${PROJECT_SOURCE_DIR}/cmake/coopConfig.cmake.in
                                 ${PROJECT_BINARY_DIR}/coopConfig.cmake

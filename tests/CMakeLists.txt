@@ -1,3 +1,7 @@
+# Tests that read or write pictures and videos link these themselves: the libraries do not
+# (sim/render/CMakeLists.txt).
+find_package(OpenCV REQUIRED COMPONENTS core imgcodecs videoio)
+
 # Each subfolder is owned by one part of the project; add the ones that exist.
 file(GLOB children LIST_DIRECTORIES true RELATIVE ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_SOURCE_DIR}/*)
 list(SORT children)

@@ -3,7 +3,7 @@ if(COOP_ROBOT_ONLY)
 endif()
 coop_add_test(test_integration SOURCES test_closed_loop.cpp test_cli.cpp test_report.cpp test_lossy_loop.cpp
                                          test_push_vote.cpp test_observer_outage.cpp
-              LIBS coop::trial coop::results coop::scenario)
+              LIBS coop::trial coop::results coop::scenario opencv_imgcodecs)
 target_compile_definitions(test_integration PRIVATE COOP_EXE="$<TARGET_FILE:coop>")
 add_dependencies(test_integration coop)
 if(COOP_SANITIZE)

@@ -8,10 +8,10 @@ find_package(Threads REQUIRED)
 coop_add_test(observer_test
   SOURCES detector_test.cpp split_test.cpp board_test.cpp calibration_test.cpp metrics_test.cpp
           noisy_classes_test.cpp
-  LIBS coop::observer Threads::Threads)
+  LIBS coop::observer Threads::Threads opencv_imgcodecs)
 
 if(TARGET coop-observe AND TARGET coop-calibrate)
-  coop_add_test(observer_tools_test SOURCES tools_test.cpp LIBS coop::observer)
+  coop_add_test(observer_tools_test SOURCES tools_test.cpp LIBS coop::observer opencv_imgcodecs)
   target_compile_definitions(observer_tools_test PRIVATE
     COOP_OBSERVE_BIN="$<TARGET_FILE:coop-observe>" COOP_CALIBRATE_BIN="$<TARGET_FILE:coop-calibrate>")
   add_dependencies(observer_tools_test coop-observe coop-calibrate)

@@ -3,7 +3,7 @@ if(COOP_ROBOT_ONLY)
 endif()
 coop_add_test(render_tests
   SOURCES accuracy_test.cpp eye_test.cpp incremental_test.cpp overhead_test.cpp products_test.cpp
-  LIBS coop::render coop::world)
+  LIBS coop::render coop::world opencv_imgcodecs opencv_videoio)
 # The shipped scenario files, through the scenario loader.
 coop_add_test(render_scenario_tests SOURCES scenario_files_test.cpp LIBS coop::render coop::scenario)
 coop_add_benchmark(bench_render SOURCES bench_render.cpp LIBS coop::render)

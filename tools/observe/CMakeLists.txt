@@ -3,6 +3,7 @@ if(COOP_ROBOT_ONLY)
   return()
 endif()
 add_executable(coop-observe main.cpp source.cpp)
+find_package(OpenCV REQUIRED COMPONENTS core imgcodecs videoio)
 # --scenario reads the thresholds with the scenario loader (YAML only: no world, no renderer).
 target_link_libraries(coop-observe PRIVATE coop::tool coop::observer coop::scenario coop::net
-                                           coop::options)
+                                           coop::options opencv_imgcodecs opencv_videoio)

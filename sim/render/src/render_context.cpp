@@ -94,6 +94,7 @@ void RenderContext::Impl::make_current() {
 
 RenderContext::RenderContext(const RenderContextOptions& options) : impl_(new Impl) {
   set_rasterizer_threads(options.rasterizer_threads);
+  load_gl();
   // Compatibility profile 4.5 (llvmpipe); the program below uses only core features.
   impl_->ctx = OSMesaCreateContextExt(OSMESA_RGBA, 24, 0, 0, nullptr);
   if (impl_->ctx == nullptr) throw std::runtime_error("render: OSMesaCreateContextExt failed");

@@ -3,7 +3,6 @@
 #include <cstdio>
 #include <stdexcept>
 
-#include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
 #include "coop/sim/render/time_lapse.hpp"
@@ -183,7 +182,7 @@ void TimeLapse::draw_stamps(cv::Mat& out, const cv::Mat& background) const {
 }
 
 void TimeLapse::write_png(const std::string& path) const {
-  if (!cv::imwrite(path, compose())) throw std::runtime_error("TimeLapse: cannot write " + path);
+  if (!write_image(path, compose())) throw std::runtime_error("TimeLapse: cannot write " + path);
 }
 
 }  // namespace coop::sim::render

@@ -3,8 +3,6 @@
 #include <filesystem>
 #include <stdexcept>
 
-#include <opencv2/imgcodecs.hpp>
-
 namespace coop::trial {
 
 MediaSink::MediaSink(const TrialOptions& options, double frame_rate_hz,
@@ -67,7 +65,7 @@ std::vector<std::string> MediaSink::close() {
   }
   if (overlay_on_) {
     const std::string path = stem_ + "_overlay.png";
-    if (!cv::imwrite(path, observer::draw_overlay(overlay_frame_, overlay_detections_)))
+    if (!sim::render::write_image(path, observer::draw_overlay(overlay_frame_, overlay_detections_)))
       throw std::runtime_error(path + ": cannot write");
     files.push_back(path);
   }

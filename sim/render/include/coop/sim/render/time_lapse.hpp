@@ -6,7 +6,6 @@
 #include <vector>
 
 #include <opencv2/core.hpp>
-#include <opencv2/videoio.hpp>
 
 namespace coop::sim::render {
 
@@ -67,8 +66,14 @@ class TimeLapse {
   cv::Size size_;  // of the first frame
 };
 
-/// A video of BGR frames over cv::VideoWriter. "MJPG" in an .avi needs no codec library
-/// (OpenCV's built-in Motion-JPEG writer is the fallback when FFmpeg is unavailable).
+/// Writes `image` with cv::imwrite (the format from the extension); false if it cannot. Loads
+/// the media module on first use (imgcodecs is not linked into programs); throws
+/// std::runtime_error if the module cannot be loaded.
+bool write_image(const std::string& path, const cv::Mat& image);
+
+/// A video of BGR frames over cv::VideoWriter (in the media module, as write_image). "MJPG" in
+/// an .avi needs no codec library (OpenCV's built-in Motion-JPEG writer is the fallback when
+/// FFmpeg is unavailable).
 class VideoRecorder {
  public:
   /// Throws std::runtime_error if the file cannot be opened.
@@ -84,7 +89,7 @@ class VideoRecorder {
   void close();
 
  private:
-  cv::VideoWriter writer_;
+  void* video_ = nullptr;  // the media module's writer; null once closed
   cv::Size size_;
   int frames_ = 0;
 };
