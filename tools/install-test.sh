@@ -2,7 +2,8 @@
 # CI: the installed package works from outside the source tree. Installs an existing build into
 # a temporary prefix (`cmake --install`, nothing rebuilt), then configures and builds
 # tests/install/consumer/ against it with find_package(coop) only, and runs its two programs:
-# a Controller on the mock backend, and one 2-second trial of the installed Experiment A file.
+# a Controller on the mock backend, and one 2-second trial of the installed Experiment A file;
+# then the installed coop writes a time-lapse with the media module of the prefix.
 #
 #   tools/install-test.sh [BUILD_DIR]     (default build; built by tools/test.sh)
 set -euo pipefail
@@ -25,4 +26,13 @@ cmake --build "$tmp/consumer" -j "$(nproc)"
 "$tmp/consumer/mock_controller"
 # Run away from the source tree: the scenario and what it extends come from the prefix.
 (cd "$tmp" && "$tmp/consumer/one_trial" "$prefix/share/coop/scenarios/exp_a.yaml")
+# The installed coop finds its media module (coop_media.so, dlopened for pictures and videos)
+# beside it in the prefix, not in the build tree.
+(cd "$tmp" && COOP_MEDIA_MODULE= LD_DEBUG=files LD_DEBUG_OUTPUT="$tmp/ld" "$prefix/bin/coop" run "$prefix/share/coop/scenarios/exp_a.yaml" \
+   --trial 1 --set experiment.time_limit_s=2 --timelapse --out "$tmp/media" >"$tmp/media.log") ||
+  { cat "$tmp/media.log" >&2; echo "install-test: FAIL: coop run --timelapse" >&2; exit 1; }
+[ -s "$tmp/media/exp_a_trial_1_timelapse.png" ] ||
+  { echo "install-test: FAIL: the installed coop wrote no time-lapse" >&2; exit 1; }
+grep -q "file=$prefix/.*coop_media.so" "$tmp"/ld.* ||
+  { echo "install-test: FAIL: the installed coop did not load $prefix's coop_media.so" >&2; exit 1; }
 echo "install-test: OK"

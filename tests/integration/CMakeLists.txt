@@ -11,5 +11,9 @@ if(COOP_SANITIZE)
 endif()
 coop_add_test(test_trace_bytes SOURCES test_trace_bytes.cpp LIBS coop::trial coop::results coop::scenario
               REFERENCE_TESTS)
+coop_add_test(test_projected_process SOURCES test_projected_process.cpp
+              LIBS coop::trial coop::scenario)
 coop_add_benchmark(bench_trial SOURCES bench_trial.cpp LIBS coop::trial coop::scenario)
+target_compile_definitions(bench_trial PRIVATE COOP_EXE="$<TARGET_FILE:coop>")
+add_dependencies(bench_trial coop)
 coop_add_benchmark(bench_scaling SOURCES bench_scaling.cpp LIBS coop::trial coop::scenario)

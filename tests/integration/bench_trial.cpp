@@ -2,13 +2,17 @@
 // pixel mode (1920×1080 Observer frames through the real pipeline, both robot eyes rendered) and
 // in projected mode (no frame drawn). Each configuration runs in its own child process, so its
 // peak memory is its own; OpenCV and llvmpipe run on the trial's thread (the one-core claim).
+// The same trial also runs as a fresh `coop run` process (exec'd, as a batch worker is), whose
+// peak resident memory is the per-process figure of docs/experiments.md.
 #include <benchmark/benchmark.h>
+#include <sys/resource.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
 #include <chrono>
 #include <cstdlib>
 #include <ctime>
+#include <filesystem>
 #include <fstream>
 #include <string>
 #include <vector>
@@ -97,6 +101,37 @@ ChildResult run_in_child(const std::vector<coop::sim::Override>& overrides, int 
   return r;
 }
 
+// Peak resident memory (MiB) of `coop run scenarios/exp_a.yaml --trial N` with `overrides`, a
+// process of its own from exec to exit (shared-library pages included); 0 if it failed.
+double coop_process_peak_mib(const std::vector<coop::sim::Override>& overrides, int trial) {
+  std::string out = (std::filesystem::temp_directory_path() / "coop_bench_trial_XXXXXX").string();
+  if (mkdtemp(out.data()) == nullptr) return 0.0;
+  std::vector<std::string> args = {
+      COOP_EXE, "run", "scenarios/exp_a.yaml", "--trial", std::to_string(trial), "--out", out};
+  for (const coop::sim::Override& o : overrides) {
+    args.push_back("--set");
+    args.push_back(o.key_path + "=" + o.value);
+  }
+  std::vector<char*> argv;
+  for (std::string& a : args) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  const pid_t pid = fork();
+  if (pid == 0) {
+    setenv("LP_NUM_THREADS", "0", 1);
+    if (freopen("/dev/null", "w", stdout) == nullptr) _exit(127);
+    execv(argv[0], argv.data());
+    _exit(127);
+  }
+  int status = 0;
+  rusage usage{};
+  const bool ran = pid > 0 && wait4(pid, &status, 0, &usage) == pid && WIFEXITED(status) &&
+                   WEXITSTATUS(status) == 0;
+  std::error_code ec;
+  std::filesystem::remove_all(out, ec);
+  if (!ran) return 0.0;
+  return static_cast<double>(usage.ru_maxrss) / 1024.0;  // ru_maxrss is in KiB
+}
+
 // Arguments: the Observer's frame rate in Hz (0 = the scenario's own, 2 Hz) and the mode
 // (0 = pixels, 1 = projected Observer and eyes).
 void BM_ExpATrial(benchmark::State& state) {
@@ -115,14 +150,20 @@ void BM_ExpATrial(benchmark::State& state) {
     }
     state.SetIterationTime(r.wall_s);
   }
+  const double process_peak_mib = coop_process_peak_mib(overrides, 3);
+  if (process_peak_mib <= 0.0) {
+    state.SkipWithError("coop run failed");
+    return;
+  }
   state.counters["sim_s"] = r.sim_s;
   state.counters["rtf"] = r.sim_s / r.wall_s;  // simulated seconds per wall second, one core
   // Per CPU second of the trial's thread: on a shared machine the wall clock also counts the
   // others' work.
   state.counters["rtf_cpu"] = r.sim_s / r.cpu_s;
-  // The child's own peak: the libraries the parent loaded count only where the child touched
-  // them (a fresh `coop run` process adds ~120 MiB of shared-library pages, docs/experiments.md).
+  // The forked child's peak (it shares the pages this process had touched before the fork),
+  // and the whole `coop run` process's (libOSMesa and the media module loaded only if used).
   state.counters["peak_MiB"] = r.peak_mib;
+  state.counters["process_peak_MiB"] = process_peak_mib;
   state.counters["obs_hz"] = r.obs_hz;
   state.counters["obs_frames"] = r.obs_frames;
   state.counters["eye_frames"] = r.eye_frames;

@@ -36,7 +36,7 @@ const MediaModule* load() {
     void* lib = dlopen(path.c_str(), RTLD_NOW | RTLD_LOCAL);
     if (lib == nullptr) {
       const char* why = dlerror();
-      tried += "\n  " + path.string() + ": " + (why != nullptr ? why : "cannot load");
+      tried += "\n  " + (why != nullptr ? std::string(why) : path.string() + ": cannot load");
       continue;
     }
     using Entry = const MediaModule* (*)();
