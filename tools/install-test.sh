@@ -28,9 +28,13 @@ cmake --build "$tmp/consumer" -j "$(nproc)"
 (cd "$tmp" && "$tmp/consumer/one_trial" "$prefix/share/coop/scenarios/exp_a.yaml")
 # The installed coop finds its media module (coop_media.so, dlopened for pictures and videos)
 # beside it in the prefix, not in the build tree.
-(cd "$tmp" && COOP_MEDIA_MODULE= LD_DEBUG=files LD_DEBUG_OUTPUT="$tmp/ld" "$prefix/bin/coop" run "$prefix/share/coop/scenarios/exp_a.yaml" \
-   --trial 1 --set experiment.time_limit_s=2 --timelapse --out "$tmp/media" >"$tmp/media.log") ||
-  { cat "$tmp/media.log" >&2; echo "install-test: FAIL: coop run --timelapse" >&2; exit 1; }
+# Exit 1 is the 2-s trial's timeout; 2 and above are errors.
+rc=0
+(cd "$tmp" && COOP_MEDIA_MODULE= LD_DEBUG=files LD_DEBUG_OUTPUT="$tmp/ld" "$prefix/bin/coop" run \
+   "$prefix/share/coop/scenarios/exp_a.yaml" --trial 1 --set experiment.time_limit_s=2 \
+   --timelapse --out "$tmp/media" >"$tmp/media.log" 2>&1) || rc=$?
+[ "$rc" -le 1 ] ||
+  { cat "$tmp/media.log" >&2; echo "install-test: FAIL: coop run --timelapse (exit $rc)" >&2; exit 1; }
 [ -s "$tmp/media/exp_a_trial_1_timelapse.png" ] ||
   { echo "install-test: FAIL: the installed coop wrote no time-lapse" >&2; exit 1; }
 grep -q "file=$prefix/.*coop_media.so" "$tmp"/ld.* ||
