@@ -98,6 +98,28 @@ TEST(Cli, RunExitsOneOnATimeout) {
   EXPECT_FALSE(recs[0].version.empty());
 }
 
+// libOSMesa and the media module are loaded on use (sim/render): when either is missing, a trial
+// that needs it fails at its start with an error naming the file and exit 3; a projected trial
+// without media needs neither.
+TEST(Cli, MissingRendererOrMediaModuleIsAClearError) {
+  const coop::test_support::TempDir tmp;
+  const std::string out = " --quiet --set experiment.time_limit_s=1 --out " + tmp.path().string();
+  const std::string no_gl = "COOP_OSMESA_LIBRARY=libcoop_test_no_osmesa.so.8";
+  const Result pixels = run("run scenarios/exp_a.yaml" + out, no_gl);
+  EXPECT_EQ(pixels.exit_code, 3) << pixels.output;
+  EXPECT_NE(pixels.output.find("cannot load libcoop_test_no_osmesa.so.8"), std::string::npos)
+      << pixels.output;
+  const Result projected =
+      run("run scenarios/exp_a.yaml --set observer.mode=projected --set eye.mode=projected" + out,
+          no_gl);
+  EXPECT_EQ(projected.exit_code, 1) << projected.output;  // the 1-s timeout: it ran
+  const std::string no_media = "COOP_MEDIA_MODULE=/nonexistent/coop_media.so";
+  const Result media = run("run scenarios/exp_a.yaml --timelapse" + out, no_media);
+  EXPECT_EQ(media.exit_code, 3) << media.output;
+  EXPECT_NE(media.output.find("/nonexistent/coop_media.so"), std::string::npos) << media.output;
+  EXPECT_NE(media.output.find("COOP_MEDIA_MODULE"), std::string::npos) << media.output;
+}
+
 std::string slurp(const fs::path& p) {
   std::ifstream in(p);
   std::stringstream s;

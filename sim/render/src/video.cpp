@@ -9,6 +9,10 @@ bool write_image(const std::string& path, const cv::Mat& image) {
   return media_module().write_image(path.c_str(), image);
 }
 
+void load_media() {
+  media_module();
+}
+
 VideoRecorder::VideoRecorder(const std::string& path, double fps, cv::Size frame_size,
                              const std::string& fourcc)
     : size_(frame_size) {

@@ -14,6 +14,7 @@ MediaSink::MediaSink(const TrialOptions& options, double frame_rate_hz,
       frame_rate_hz_(frame_rate_hz),
       interval_s_(options.timelapse_interval_s) {
   if (!active_) return;
+  if (video_on_ || overlay_on_ || options.timelapse) sim::render::load_media();
   std::filesystem::create_directories(std::filesystem::path(options.media_stem).parent_path());
   if (!options.timelapse) return;
   timelapse_ = std::make_unique<sim::render::TimeLapse>();
@@ -65,7 +66,8 @@ std::vector<std::string> MediaSink::close() {
   }
   if (overlay_on_) {
     const std::string path = stem_ + "_overlay.png";
-    if (!sim::render::write_image(path, observer::draw_overlay(overlay_frame_, overlay_detections_)))
+    if (!sim::render::write_image(path,
+                                  observer::draw_overlay(overlay_frame_, overlay_detections_)))
       throw std::runtime_error(path + ": cannot write");
     files.push_back(path);
   }

@@ -71,6 +71,11 @@ class TimeLapse {
 /// std::runtime_error if the module cannot be loaded.
 bool write_image(const std::string& path, const cv::Mat& image);
 
+/// Loads the media module now (write_image and VideoRecorder do on first use); throws
+/// std::runtime_error naming the files tried. A trial that will write media calls it at its
+/// start, so a missing module fails it before it runs, not after.
+void load_media();
+
 /// A video of BGR frames over cv::VideoWriter (in the media module, as write_image). "MJPG" in
 /// an .avi needs no codec library (OpenCV's built-in Motion-JPEG writer is the fallback when
 /// FFmpeg is unavailable).
