@@ -49,6 +49,43 @@ bool is_red(std::uint8_t r, std::uint8_t g, std::uint8_t b, const RedBlobConfig&
 
 namespace {
 
+// is_red as a table: for red the largest channel r and the smallest m, the largest |g − b| that
+// passes (−1: none does). The hue grows with |g − b| and is symmetric in its sign, so this is
+// is_red exactly. Entries are filled on first use; one table per thread, for the last config.
+constexpr std::int16_t kUnknown = -2;
+
+class RedTable {
+ public:
+  /// Before a frame: forgets the entries when the thresholds changed.
+  void use(const RedBlobConfig& config) {
+    if (config.hue_tolerance_rad == config_.hue_tolerance_rad &&
+        config.min_saturation == config_.min_saturation && config.min_value == config_.min_value)
+      return;
+    config_ = config;
+    limit_.assign(limit_.size(), kUnknown);
+  }
+  bool is_red(std::uint8_t r, std::uint8_t g, std::uint8_t b) {
+    if (r <= g || r <= b) return false;
+    const int min_c = g < b ? g : b, d = g < b ? b - g : g - b;
+    std::int16_t& limit = limit_[static_cast<std::size_t>(r) * 256 + min_c];
+    if (limit == kUnknown) fill(limit, r, min_c);
+    return d <= limit;
+  }
+
+ private:
+  void fill(std::int16_t& limit, int r, int min_c) const {
+    // The other channels lie in min_c … r − 1, so |g − b| < r − min_c.
+    limit = -1;
+    const int top = r - 1 - min_c;
+    while (limit < top &&
+           coop::is_red(static_cast<std::uint8_t>(r), static_cast<std::uint8_t>(min_c + limit + 1),
+                        static_cast<std::uint8_t>(min_c), config_))
+      ++limit;
+  }
+  RedBlobConfig config_;
+  std::vector<std::int16_t> limit_ = std::vector<std::int16_t>(256 * 256, kUnknown);
+};
+
 struct Component {
   int pixels = 0;
   double sum_x = 0.0, sum_y = 0.0;
@@ -129,18 +166,22 @@ RedBlob detect_red_blob(const ImageRgb& frame, const RedBlobConfig& config) {
   }
   const int w = frame.width_px, h = frame.height_px;
   std::vector<std::uint8_t> red(pixels, 0);
-  double sum_value = 0.0;
+  thread_local RedTable red_table;
+  RedTable& table = red_table;
+  table.use(config);
+  // Whole numbers: the sum is the one a double accumulates, exactly (far below 2^53).
+  std::uint64_t sum_value = 0;
   const std::uint8_t* p = frame.rgb.data();
   for (std::size_t i = 0; i < pixels; ++i, p += 3) {
     const std::uint8_t r = p[0], g = p[1], b = p[2];
     const std::uint8_t max_c = r > g ? (r > b ? r : b) : (g > b ? g : b);
     sum_value += max_c;
-    if (is_red(r, g, b, config)) {
+    if (table.is_red(r, g, b)) {
       red[i] = 1;
       ++blob.red_pixels;
     }
   }
-  blob.mean_value = sum_value / (255.0 * static_cast<double>(pixels));
+  blob.mean_value = static_cast<double>(sum_value) / (255.0 * static_cast<double>(pixels));
   const Component largest = blob.red_pixels > 0 ? largest_component(red, w, h) : Component{};
   finish(blob, w, h, largest.pixels, largest.pixels > 0 ? largest.sum_x / largest.pixels : 0.0,
          largest.pixels > 0 ? largest.sum_y / largest.pixels : 0.0, config);

@@ -352,7 +352,8 @@ Detections Detector::detect(FrameSource& source, std::uint32_t seq, double stamp
   return d;
 }
 
-NoisyClasses::NoisyClasses(const Detector& detector, int up, int down) : up_(up), down_(down) {
+NoisyClasses::NoisyClasses(const Detector& detector, int up, int down)
+    : detector_(&detector), up_(up), down_(down) {
   for (const HsvRange& r : detector.classes()) {
     Class c;
     c.range = r;
@@ -369,7 +370,44 @@ bool NoisyClasses::any_hue(const Class& c, int h_lo, int h_hi) const {
   return h_lo <= h_hi && c.hues_below[h_hi + 1] - c.hues_below[h_lo] > 0;
 }
 
+void NoisyClasses::use_draws(std::vector<cv::Vec3s> draws) {
+  auto norm2 = [](const cv::Vec3s& t) { return t[0] * t[0] + t[1] * t[1] + t[2] * t[2]; };
+  std::stable_sort(draws.begin(), draws.end(), [&norm2](const cv::Vec3s& a, const cv::Vec3s& b) {
+    return norm2(a) < norm2(b);
+  });
+  draws_ = std::move(draws);
+  exact_.clear();
+}
+
 bool NoisyClasses::may_be_classified(const std::uint8_t* bgr) const {
+  if (!bound(bgr)) return false;
+  if (draws_.empty()) return true;
+  const int colour = bgr[0] | bgr[1] << 8 | bgr[2] << 16;
+  const auto found = exact_.find(colour);
+  if (found != exact_.end()) return found->second;
+  const bool r = reached(bgr);
+  exact_.emplace(colour, r);
+  return r;
+}
+
+bool NoisyClasses::reached(const std::uint8_t* bgr) const {
+  // In blocks, smallest draws first: a colour that is in a class already stops early.
+  constexpr std::size_t kBlock = 512;
+  for (std::size_t first = 0; first < draws_.size(); first += kBlock) {
+    const std::size_t n = std::min(kBlock, draws_.size() - first);
+    noisy_.create(1, static_cast<int>(n), CV_8UC3);
+    std::uint8_t* d = noisy_.ptr<std::uint8_t>(0);
+    for (std::size_t i = 0; i < n; ++i)
+      for (int k = 0; k < 3; ++k, ++d)
+        *d = static_cast<std::uint8_t>(std::clamp(bgr[k] + draws_[first + i][k], 0, 255));
+    detector_->classify_bgr(noisy_, bits_);
+    for (const cv::Mat& b : bits_)
+      if (cv::countNonZero(b) > 0) return true;
+  }
+  return false;
+}
+
+bool NoisyClasses::bound(const std::uint8_t* bgr) const {
   // Each channel's range under the noise, RGB order.
   std::array<int, 3> lo{}, hi{};
   for (int k = 0; k < 3; ++k) {

@@ -2,6 +2,9 @@
 #include <gtest/gtest.h>
 
 #include "coop/behaviors/red_blob.hpp"
+
+#include <algorithm>
+#include <cstdint>
 #include "rig.hpp"
 
 namespace coop {
@@ -77,6 +80,36 @@ TEST(RedBlob, RedTestRejectsOtherHues) {
   EXPECT_FALSE(is_red(200, 160, 150, c));  // pale: saturation 0.25
   EXPECT_FALSE(is_red(50, 5, 5, c));       // too dark
   EXPECT_FALSE(is_red(30, 200, 30, c));    // green
+}
+
+// detect_red_blob counts with a table of is_red's answers: every colour (one 256 × 256 frame of
+// green × blue per red level) gives is_red's count and the mean value a double sum gives, for
+// the default thresholds and for others (the table must follow a change of config).
+TEST(RedBlob, CountsEveryColourAsIsRedDoes) {
+  RedBlobConfig tight = config();
+  tight.hue_tolerance_rad = 0.12;
+  tight.min_saturation = 0.7;
+  tight.min_value = 0.5;
+  for (const RedBlobConfig& c : {config(), tight, config()}) {
+    for (int r = 0; r < 256; ++r) {
+      ImageRgb f = mock::solid_frame(256, 256, Rgb8{0, 0, 0});
+      int expected = 0;
+      double sum = 0.0;
+      for (int b = 0; b < 256; ++b) {
+        for (int g = 0; g < 256; ++g) {
+          std::uint8_t* p = &f.rgb[(static_cast<std::size_t>(b) * 256 + g) * 3];
+          p[0] = static_cast<std::uint8_t>(r);
+          p[1] = static_cast<std::uint8_t>(g);
+          p[2] = static_cast<std::uint8_t>(b);
+          expected += is_red(p[0], p[1], p[2], c) ? 1 : 0;
+          sum += std::max({r, g, b});
+        }
+      }
+      const RedBlob blob = detect_red_blob(f, c);
+      ASSERT_EQ(blob.red_pixels, expected) << "red " << r;
+      ASSERT_EQ(blob.mean_value, sum / (255.0 * 256 * 256)) << "red " << r;
+    }
+  }
 }
 
 }  // namespace

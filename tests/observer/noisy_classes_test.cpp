@@ -3,6 +3,9 @@
 // each colour's box of noisy colours, through OpenCV's own conversion (Detector::classify_bgr).
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
 #include <random>
 #include <vector>
 
@@ -88,6 +91,48 @@ TEST(NoisyClasses, SoundNearTheThresholds) {
   }
   const cv::Vec3b floor(125, 140, 150);
   EXPECT_FALSE(bound.may_be_classified(&floor[0]));  // the lab floor: never a class
+}
+
+// Every colour plus each draw, saturating, as the noise adds it.
+cv::Mat with_draws(const cv::Vec3b& c, const std::vector<cv::Vec3s>& draws) {
+  std::vector<cv::Vec3b> out;
+  for (const cv::Vec3s& t : draws)
+    out.emplace_back(cv::saturate_cast<std::uint8_t>(c[0] + t[0]),
+                     cv::saturate_cast<std::uint8_t>(c[1] + t[1]),
+                     cv::saturate_cast<std::uint8_t>(c[2] + t[2]));
+  return cv::Mat(out, true).reshape(3, 1);
+}
+
+// Given the draws that occur, the answer is exact both ways: true exactly when some draw puts
+// the colour in a class. Asked twice (the second answer comes from the cache).
+TEST(NoisyClasses, ExactForTheDrawsThatOccur) {
+  const Detector d(lab_config());
+  const int up = 9, down = 8;
+  std::mt19937 rng(11);
+  std::normal_distribution<double> normal(0.0, 3.0);
+  std::vector<cv::Vec3s> draws{{0, 0, 0}, {9, -8, 9}, {-8, 9, -8}};
+  for (int i = 0; i < 600; ++i) {
+    cv::Vec3s t;
+    for (int k = 0; k < 3; ++k)
+      t[k] = static_cast<short>(std::clamp(static_cast<int>(std::lround(normal(rng))), -down, up));
+    draws.push_back(t);
+  }
+  NoisyClasses exact(d, up, down);
+  exact.use_draws(draws);
+  const NoisyClasses bound(d, up, down);
+  std::uniform_int_distribution<int> byte(0, 255);
+  std::vector<cv::Vec3b> colours{{96, 140, 176}, {25, 20, 200}, {60, 220, 40}, {125, 140, 150}};
+  for (int i = 0; i < 3000; ++i) colours.emplace_back(byte(rng), byte(rng), byte(rng));
+  int dropped = 0, kept = 0;
+  for (int pass = 0; pass < 2; ++pass) {
+    for (const cv::Vec3b& c : colours) {
+      const bool reached = any_class(d, with_draws(c, draws));
+      ASSERT_EQ(exact.may_be_classified(&c[0]), reached) << "colour BGR " << c;
+      if (pass == 0 && bound.may_be_classified(&c[0])) (reached ? kept : dropped) += 1;
+    }
+  }
+  EXPECT_GT(dropped, 10);  // colours the bound lets through that no draw carries into a class
+  EXPECT_GT(kept, 10);
 }
 
 }  // namespace

@@ -38,7 +38,7 @@ void check(const char* file, const std::vector<Override>& overrides) {
   dw.set_marker_sizes(sizes);
   dl.set_marker_sizes(sizes);
   WorldSnapshot s = World(sc, 3).snapshot();
-  std::optional<observer::NoisyClasses> noisy;
+  trial::LazyState state;
   int valid = 0;
   for (int k = 0; k < 12; ++k) {
     // The box drifts and turns (towards end-on, where the markers merge and split).
@@ -47,7 +47,7 @@ void check(const char* file, const std::vector<Override>& overrides) {
     s.box.pose.theta += 0.14;
     for (RobotSnapshot& r : s.robots) r.pose.y += 0.06;
     const observer::Detections a = dw.detect(whole.render_overhead(s), 1, 0.0);
-    trial::LazySource source(lazy.render_overhead_lazy(s), noisy);
+    trial::LazySource source(lazy.render_overhead_lazy(s), state);
     const observer::Detections b = dl.detect(source, 1, 0.0);
     expect_same(a.marker_a, b.marker_a);
     expect_same(a.marker_b, b.marker_b);
@@ -74,9 +74,12 @@ void check_classes(const char* file, const std::vector<Override>& overrides) {
   const Scenario sc = load_scenario(file, overrides);
   render::SceneRenderer renderer(context(), sc, 9);
   const observer::Detector d(sc.observer);
-  std::optional<observer::NoisyClasses> noisy;
+  trial::LazyState state;
   WorldSnapshot s = World(sc, 4).snapshot();
   long set = 0;
+  // Kept between frames as the detector keeps them: the source clears only the last extents.
+  std::vector<cv::Mat> bits;
+  std::vector<cv::Rect> extents;
   for (int k = 0; k < 10; ++k) {
     s.box.pose.x -= 0.04;
     s.box.pose.theta += 0.2;
@@ -84,10 +87,9 @@ void check_classes(const char* file, const std::vector<Override>& overrides) {
     const render::LazyOverheadFrame& frame = renderer.render_overhead_lazy(s);
     cv::Mat half;
     frame.half(half);
-    std::vector<cv::Mat> expected, bits;
+    std::vector<cv::Mat> expected;
     d.classify_bgr(half, expected);
-    std::vector<cv::Rect> extents;
-    trial::LazySource source(frame, noisy);
+    trial::LazySource source(frame, state);
     ASSERT_TRUE(source.half_classes(d, bits, extents));
     ASSERT_EQ(bits.size(), expected.size());
     for (std::size_t g = 0; g < bits.size(); ++g) {

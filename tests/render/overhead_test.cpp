@@ -1,6 +1,9 @@
 // Overhead frames: calibration checkerboards, noise determinism, distractors, the options.
 #include <gtest/gtest.h>
 
+#include <cstdint>
+#include <random>
+
 #include <opencv2/calib3d.hpp>
 
 #include "render_fixture.hpp"
@@ -83,6 +86,42 @@ TEST(OverheadFrame, NoiseHasTheConfiguredSpread) {
   cv::meanStdDev(diff.reshape(1), mean, sd);
   EXPECT_NEAR(mean[0], 0.0, 0.2);
   EXPECT_NEAR(sd[0], 3.0, 0.3);
+}
+
+// The noise is the field of one fill of normals (seeded by the renderer's seed), rounded, at a
+// window offset drawn per frame, added with saturation: stored as signed bytes when it fits,
+// as its positive and negative parts when it does not (noise_sd 90 reaches past ±128).
+void expect_noise_from_the_field(double sd) {
+  Scenario sc = arena1();
+  sc.overhead.noise_sd = sd;
+  const std::uint64_t seed = 17;
+  SceneRenderer r(context(), sc, seed);
+  const WorldSnapshot s = snapshot_of(sc);
+  OverheadOptions clean_options;
+  clean_options.noise = false;
+  const cv::Mat clean = r.render_overhead(s, clean_options);
+  cv::Mat field(clean.rows + 64, clean.cols + 64, CV_32FC3);
+  cv::RNG(seed ^ 0x9E3779B97F4A7C15ULL).fill(field, cv::RNG::NORMAL, 0.0, sd);
+  cv::Mat plus, minus, negated = -field;
+  field.convertTo(plus, CV_8UC3);
+  negated.convertTo(minus, CV_8UC3);
+  std::mt19937_64 windows(seed);
+  std::uniform_int_distribution<int> offset(0, 64);
+  for (int frame = 0; frame < 3; ++frame) {
+    const int x = offset(windows);
+    const int y = offset(windows);
+    const cv::Rect w(x, y, clean.cols, clean.rows);
+    cv::Mat expected;
+    cv::add(clean, plus(w), expected);
+    cv::subtract(expected, minus(w), expected);
+    EXPECT_EQ(cv::norm(r.render_overhead(s), expected, cv::NORM_INF), 0.0)
+        << "noise_sd " << sd << " frame " << frame;
+  }
+}
+
+TEST(OverheadFrame, NoiseIsTheSeededFieldAtEachFramesWindow) {
+  expect_noise_from_the_field(2.0);
+  expect_noise_from_the_field(90.0);
 }
 
 TEST(OverheadFrame, OptionsDropMovingObjects) {

@@ -168,8 +168,34 @@ cv::Rect LensWarp::affected(const cv::Rect& r) const {
 
 SensorNoise::SensorNoise(cv::Size frame, double sd, std::uint64_t seed) : rng_(seed) {
   if (!(sd > 0.0)) return;
-  cv::Mat field(frame.height + kMargin, frame.width + kMargin, CV_32FC3);
-  cv::RNG(seed ^ 0x9E3779B97F4A7C15ULL).fill(field, cv::RNG::NORMAL, 0.0, sd);
+  const cv::Size size(frame.width + kMargin, frame.height + kMargin);
+  const std::uint64_t field_seed = seed ^ 0x9E3779B97F4A7C15ULL;
+  // The normals row by row (the generator's draws run on from row to row, so these are the
+  // values of one fill of the whole field), rounded into signed bytes.
+  cv::RNG rng(field_seed);
+  cv::Mat row(1, size.width, CV_32FC3);
+  field_.create(size, CV_8SC3);
+  double lowest = 0.0, highest = 0.0;
+  for (int y = 0; y < size.height; ++y) {
+    rng.fill(row, cv::RNG::NORMAL, 0.0, sd);
+    double lo = 0.0, hi = 0.0;
+    cv::minMaxLoc(row.reshape(1), &lo, &hi);
+    lowest = std::min(lowest, lo);
+    highest = std::max(highest, hi);
+    if (lowest < -128.0 || highest > 127.0) break;  // does not fit: the two parts below
+    cv::Mat out = field_.row(y);
+    row.convertTo(out, CV_8SC3);
+  }
+  if (lowest >= -128.0 && highest <= 127.0) {
+    double lo = 0.0, hi = 0.0;
+    cv::minMaxLoc(field_.reshape(1), &lo, &hi);
+    up_ = std::max(0, static_cast<int>(hi));
+    down_ = std::max(0, -static_cast<int>(lo));
+    return;
+  }
+  field_.release();
+  cv::Mat field(size, CV_32FC3);
+  cv::RNG(field_seed).fill(field, cv::RNG::NORMAL, 0.0, sd);
   field.convertTo(plus_, CV_8UC3);  // saturates negatives to 0
   cv::Mat negated = -field;
   negated.convertTo(minus_, CV_8UC3);
@@ -180,6 +206,24 @@ SensorNoise::SensorNoise(cv::Size frame, double sd, std::uint64_t seed) : rng_(s
   down_ = static_cast<int>(most);
 }
 
+std::vector<cv::Vec3s> SensorNoise::draws() const {
+  std::vector<cv::Vec3s> out;
+  const int span = up_ + down_ + 1;
+  if (field_.empty() || span > 64) return out;  // 64³ flags at most
+  std::vector<std::uint8_t> seen(static_cast<std::size_t>(span) * span * span, 0);
+  for (int y = 0; y < field_.rows; ++y) {
+    const std::int8_t* f = field_.ptr<std::int8_t>(y);
+    for (int x = 0; x < field_.cols; ++x, f += 3) {
+      const std::size_t i =
+          (static_cast<std::size_t>(f[0] + down_) * span + (f[1] + down_)) * span + (f[2] + down_);
+      if (seen[i]) continue;
+      seen[i] = 1;
+      out.emplace_back(f[0], f[1], f[2]);
+    }
+  }
+  return out;
+}
+
 cv::Rect SensorNoise::next_window(cv::Size frame) {
   std::uniform_int_distribution<int> offset(0, kMargin);
   // Sequenced: as two arguments of one call their order would be up to the compiler.
@@ -188,11 +232,24 @@ cv::Rect SensorNoise::next_window(cv::Size frame) {
   return cv::Rect(x, y, frame.width, frame.height);
 }
 
-// Noise-field bytes (row y, byte x of plus_ and minus_) added to n bytes of s, into d.
+// Noise-field bytes (row y, byte x of the field) added to n bytes of s, into d, saturating.
 void SensorNoise::add_row(const std::uint8_t* s, int y, int x, int n, std::uint8_t* d) const {
+  int i = 0;
+  if (!field_.empty()) {
+    const std::int8_t* f = field_.ptr<std::int8_t>(y) + x;
+#if CV_SIMD
+    // s + f clamped to 0 … 255 is (s − 128) + f saturated to −128 … 127, plus 128.
+    const cv::v_uint8 flip = cv::vx_setall_u8(0x80);
+    for (; i + cv::v_uint8::nlanes <= n; i += cv::v_uint8::nlanes) {
+      const cv::v_int8 centred = cv::v_reinterpret_as_s8(cv::vx_load(s + i) ^ flip);
+      cv::v_store(d + i, cv::v_reinterpret_as_u8(centred + cv::vx_load(f + i)) ^ flip);
+    }
+#endif
+    for (; i < n; ++i) d[i] = static_cast<std::uint8_t>(std::clamp(s[i] + f[i], 0, 255));
+    return;
+  }
   const std::uint8_t* p = plus_.ptr<std::uint8_t>(y) + x;
   const std::uint8_t* m = minus_.ptr<std::uint8_t>(y) + x;
-  int i = 0;
 #if CV_SIMD
   for (; i + cv::v_uint8::nlanes <= n; i += cv::v_uint8::nlanes)
     cv::v_store(d + i, (cv::vx_load(s + i) + cv::vx_load(p + i)) - cv::vx_load(m + i));
@@ -242,6 +299,17 @@ void SensorNoise::apply_half_points(const cv::Mat& src, const cv::Rect& window,
                                     const std::vector<cv::Point>& at, cv::Mat& dst) const {
   dst.create(1, static_cast<int>(at.size()), CV_8UC3);
   std::uint8_t* d = dst.ptr<std::uint8_t>(0);
+  if (!field_.empty()) {
+    // One pixel's three bytes at a time: the marked samples come in short runs.
+    for (const cv::Point& p : at) {
+      const int y = 2 * p.y, x = 2 * p.x;
+      const std::uint8_t* s = src.ptr<std::uint8_t>(y) + 3 * x;
+      const std::int8_t* f = field_.ptr<std::int8_t>(window.y + y) + 3 * (window.x + x);
+      for (int k = 0; k < 3; ++k, ++d)
+        *d = static_cast<std::uint8_t>(std::clamp(s[k] + f[k], 0, 255));
+    }
+    return;
+  }
   std::vector<std::uint8_t> run;
   // Runs of neighbouring samples in a row through the vector add, as apply_half does.
   for (std::size_t i = 0; i < at.size();) {

@@ -57,7 +57,7 @@ class SensorNoise {
  public:
   SensorNoise() = default;
   SensorNoise(cv::Size frame, double sd, std::uint64_t seed);
-  bool active() const { return !plus_.empty(); }
+  bool active() const { return !field_.empty() || !plus_.empty(); }
   /// src (BGR 8UC3, the size given at construction) plus noise into dst, saturating; dst may
   /// be src.
   void apply(const cv::Mat& src, cv::Mat& dst);
@@ -73,6 +73,9 @@ class SensorNoise {
   /// into dst (1 × at.size()).
   void apply_half_points(const cv::Mat& src, const cv::Rect& window,
                          const std::vector<cv::Point>& at, cv::Mat& dst) const;
+  /// Every distinct change the field makes to a pixel (B, G, R), in no particular order; empty
+  /// when the field is not one of signed bytes or its range is too wide to list.
+  std::vector<cv::Vec3s> draws() const;
   /// The largest change the field makes to a channel, upwards and downwards.
   int up() const { return up_; }
   int down() const { return down_; }
@@ -80,7 +83,10 @@ class SensorNoise {
  private:
   void add_row(const std::uint8_t* s, int y, int x, int n, std::uint8_t* d) const;
   static constexpr int kMargin = 64;
-  cv::Mat plus_, minus_;  // the positive and negative parts, 8UC3
+  // The rounded noise as one signed byte per channel (8SC3) when it fits in −128 … 127 (half
+  // the memory read per pixel); otherwise its positive and negative parts (8UC3 each).
+  cv::Mat field_;
+  cv::Mat plus_, minus_;
   int up_ = 0, down_ = 0;
   std::mt19937_64 rng_;
 };

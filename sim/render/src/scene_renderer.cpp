@@ -114,10 +114,14 @@ struct SceneRenderer::Impl {
   cv::Mat lazy_frame;
   // Which half-resolution samples of bgr the caller's table marks, and the rectangles of bgr
   // changed since they were looked at.
+  struct Run {
+    int begin, end;  // half-resolution columns begin … end − 1
+  };
   struct Candidates {
     const void* key = nullptr;
-    cv::Mat marked;              // 8UC1, half size
-    std::vector<int> row_marks;  // marked samples per row
+    cv::Mat marked;                      // 8UC1, half size
+    std::vector<std::vector<Run>> runs;  // per row: the marked samples, left to right
+    std::vector<Run> scratch;
     std::vector<cv::Rect> changed;
     bool all_changed = true;
   } cand;
@@ -372,7 +376,8 @@ struct SceneRenderer::Impl {
     kept.moving = std::move(moving);
   }
 
-  // Brings cand.marked to bgr and `marks`: the samples (2x, 2y) of the changed rectangles.
+  // Brings cand.marked and cand.runs to bgr and `marks`: the samples (2x, 2y) of the changed
+  // rectangles.
   void update_candidates(const void* key, const std::function<bool(const std::uint8_t*)>& marks) {
     const cv::Size half(cvRound(bgr.cols * 0.5), cvRound(bgr.rows * 0.5));
     if (cand.key != key || cand.marked.size() != half) {
@@ -381,7 +386,7 @@ struct SceneRenderer::Impl {
     }
     if (cand.all_changed) {
       cand.marked.create(half, CV_8UC1);
-      cand.row_marks.assign(static_cast<std::size_t>(half.height), 0);
+      cand.runs.assign(static_cast<std::size_t>(half.height), {});
       cand.changed.assign(1, cv::Rect(cv::Point(0, 0), bgr.size()));
       cand.all_changed = false;
     }
@@ -389,6 +394,7 @@ struct SceneRenderer::Impl {
       // The samples inside r: rows and columns 2k with r.y <= 2k < r.y + r.height.
       const int y0 = (r.y + 1) / 2, y1 = std::min(half.height, (r.y + r.height + 1) / 2);
       const int x0 = (r.x + 1) / 2, x1 = std::min(half.width, (r.x + r.width + 1) / 2);
+      if (x0 >= x1) continue;
       for (int y = y0; y < y1; ++y) {
         const std::uint8_t* p = bgr.ptr<std::uint8_t>(2 * y) + 6 * x0;
         std::uint8_t* mark = cand.marked.ptr<std::uint8_t>(y);
@@ -403,10 +409,36 @@ struct SceneRenderer::Impl {
           }
           mark[x] = last_mark;
         }
-        cand.row_marks[static_cast<std::size_t>(y)] = cv::countNonZero(cand.marked.row(y));
+        respan(cand.runs[static_cast<std::size_t>(y)], mark, x0, x1);
       }
     }
     cand.changed.clear();
+  }
+
+  // A row's runs after its marks changed in columns x0 … x1 − 1: the old runs outside, the
+  // marks inside, touching runs joined.
+  void respan(std::vector<Run>& runs, const std::uint8_t* mark, int x0, int x1) {
+    std::vector<Run>& out = cand.scratch;
+    out.clear();
+    auto add = [&out](int begin, int end) {
+      if (begin >= end) return;
+      if (!out.empty() && out.back().end == begin)
+        out.back().end = end;
+      else
+        out.push_back(Run{begin, end});
+    };
+    std::size_t i = 0;
+    for (; i < runs.size() && runs[i].begin < x0; ++i)
+      add(runs[i].begin, std::min(runs[i].end, x0));
+    for (int x = x0; x < x1;) {
+      while (x < x1 && !mark[x]) ++x;
+      const int begin = x;
+      while (x < x1 && mark[x]) ++x;
+      add(begin, x);
+    }
+    for (i = 0; i < runs.size(); ++i)
+      if (runs[i].end > x1) add(std::max(runs[i].begin, x1), runs[i].end);
+    runs.swap(out);
   }
 
   RenderTarget& eye_target(int i) {
@@ -540,6 +572,13 @@ int LazyOverheadFrame::noise_down() const {
   return m.lazy_noise ? m.noise_field->down() : 0;
 }
 
+bool LazyOverheadFrame::noise_draws(std::vector<cv::Vec3s>& out) const {
+  const auto& m = *renderer_->impl_;
+  out.clear();
+  if (m.lazy_noise) out = m.noise_field->draws();
+  return !out.empty();
+}
+
 bool LazyOverheadFrame::half_candidates(const void* key,
                                         const std::function<bool(const std::uint8_t*)>& marks,
                                         std::vector<cv::Point>& at, cv::Mat& values) const {
@@ -547,12 +586,9 @@ bool LazyOverheadFrame::half_candidates(const void* key,
   if (!m.lazy_noise) return false;
   m.update_candidates(key, marks);
   at.clear();
-  for (int y = 0; y < m.cand.marked.rows; ++y) {
-    if (m.cand.row_marks[static_cast<std::size_t>(y)] == 0) continue;
-    const std::uint8_t* mark = m.cand.marked.ptr<std::uint8_t>(y);
-    for (int x = 0; x < m.cand.marked.cols; ++x)
-      if (mark[x]) at.emplace_back(x, y);
-  }
+  for (int y = 0; y < m.cand.marked.rows; ++y)
+    for (const SceneRenderer::Impl::Run& run : m.cand.runs[static_cast<std::size_t>(y)])
+      for (int x = run.begin; x < run.end; ++x) at.emplace_back(x, y);
   m.noise_field->apply_half_points(m.bgr, m.lazy_window, at, values);
   return true;
 }

@@ -37,7 +37,7 @@ observer::Detections OverheadObserver::detect(const sim::WorldSnapshot& snap, st
     if (whole) lazy->whole(frame);
   }
   ScopedTimer detect(times.detect_s);
-  LazySource source(*lazy, noisy_classes_);
+  LazySource source(*lazy, lazy_state_);
   return detector_.detect(source, seq, snap.time_s);
 }
 

@@ -13,6 +13,7 @@
 #include "coop/sim/render/camera_model.hpp"
 #include "coop/sim/render/scene_renderer.hpp"
 #include "coop/sim/scenario.hpp"
+#include "coop/trial/lazy_source.hpp"
 #include "coop/trial/trial.hpp"
 
 namespace coop::trial {
@@ -42,7 +43,7 @@ class OverheadObserver {
   sim::render::SceneRenderer* renderer_;
   sim::render::CameraModel camera_;
   observer::Detector detector_;
-  std::optional<observer::NoisyClasses> noisy_classes_;  // the detector's, for the noise
+  LazyState lazy_state_;  // the detector's noise bound and scratch, between frames
   std::unique_ptr<sim::projected::ProjectedObserver> projected_;
 };
 

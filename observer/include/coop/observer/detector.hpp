@@ -5,6 +5,7 @@
 
 #include <array>
 #include <cstdint>
+#include <unordered_map>
 #include <utility>
 #include <vector>
 
@@ -164,10 +165,15 @@ class Detector {
 /// Which noise-free colours a noise of at most `up` above and `down` below each channel may
 /// carry into one of a detector's colour classes. A sound bound: value, saturation and hue
 /// intervals over the box of noisy colours, one level of slack for OpenCV's rounding; false
-/// means no draw of the noise can put the colour in any class.
+/// means no draw of the noise can put the colour in any class. Given the draws that occur
+/// (use_draws), it is exact: false if and only if none of them puts the colour in a class.
+/// Keeps `detector` (which must outlive it) and a cache of exact answers: not thread-safe.
 class NoisyClasses {
  public:
   NoisyClasses(const Detector& detector, int up, int down);
+  /// The noise's draws, per channel in BGR order (each within −down … up): a colour the bound
+  /// lets through is then converted with every draw added (saturating), once per colour.
+  void use_draws(std::vector<cv::Vec3s> draws);
   /// `bgr`: one pixel's three bytes.
   bool may_be_classified(const std::uint8_t* bgr) const;
 
@@ -177,8 +183,15 @@ class NoisyClasses {
     std::array<int, 182> hues_below{};  ///< hues_below[h]: how many of 0 .. h - 1 are in range
   };
   bool any_hue(const Class& c, int h_lo, int h_hi) const;
+  bool bound(const std::uint8_t* bgr) const;
+  bool reached(const std::uint8_t* bgr) const;
+  const Detector* detector_;
   std::vector<Class> classes_;
   int up_, down_;
+  std::vector<cv::Vec3s> draws_;  ///< smallest first: a colour in a class stops at the first
+  mutable std::unordered_map<int, bool> exact_;  ///< colour (B | G << 8 | R << 16) → reached
+  mutable cv::Mat noisy_;
+  mutable std::vector<cv::Mat> bits_;
 };
 
 /// Splits one red blob that holds two markers along its principal axis. `expected_area_px2` is

@@ -14,13 +14,20 @@
 
 namespace coop::trial {
 
+/// What a LazySource keeps between frames: the detector's noise bound (made on first use) and
+/// the scratch of the marked samples (a frame's worth is too large to allocate every frame).
+struct LazyState {
+  std::optional<observer::NoisyClasses> noisy;
+  std::vector<cv::Point> at;
+  cv::Mat values;
+  std::vector<cv::Mat> classes;
+};
+
 class LazySource final : public observer::FrameSource {
  public:
-  /// `classes` keeps the detector's bound between frames (made on first use): one per
-  /// detector and renderer. Both must outlive this.
-  LazySource(const sim::render::LazyOverheadFrame& frame,
-             std::optional<observer::NoisyClasses>& classes)
-      : frame_(frame), noisy_(classes) {}
+  /// `state`: one per detector and renderer. Both must outlive this.
+  LazySource(const sim::render::LazyOverheadFrame& frame, LazyState& state)
+      : frame_(frame), state_(state) {}
   cv::Size size() const override { return frame_.size(); }
   void half(cv::Mat& out) override { frame_.half(out); }
   void region(const cv::Rect& r, cv::Mat& out) override { frame_.region(r, out); }
@@ -29,10 +36,7 @@ class LazySource final : public observer::FrameSource {
 
  private:
   const sim::render::LazyOverheadFrame& frame_;
-  std::optional<observer::NoisyClasses>& noisy_;
-  std::vector<cv::Point> at_;
-  cv::Mat values_;
-  std::vector<cv::Mat> classes_;
+  LazyState& state_;
 };
 
 }  // namespace coop::trial

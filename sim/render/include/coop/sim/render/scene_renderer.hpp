@@ -84,6 +84,9 @@ class LazyOverheadFrame {
   bool lazy_noise() const;
   int noise_up() const;
   int noise_down() const;
+  /// With lazy noise: every distinct change the noise makes to a pixel (B, G, R). False (and
+  /// `out` empty) without lazy noise or when the noise is too wide to list.
+  bool noise_draws(std::vector<cv::Vec3s>& out) const;
   /// With lazy noise: the half-resolution samples whose noise-free colour (BGR bytes)
   /// `marks` accepts, at (x, y) of half(), and their noisy values there (1 × n, BGR 8UC3);
   /// Which samples are marked is kept between frames and asked again
