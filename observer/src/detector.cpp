@@ -377,17 +377,27 @@ void NoisyClasses::use_draws(std::vector<cv::Vec3s> draws) {
   });
   draws_ = std::move(draws);
   exact_.clear();
+  recent_.clear();
 }
 
 bool NoisyClasses::may_be_classified(const std::uint8_t* bgr) const {
-  if (!bound(bgr)) return false;
-  if (draws_.empty()) return true;
   const int colour = bgr[0] | bgr[1] << 8 | bgr[2] << 16;
-  const auto found = exact_.find(colour);
-  if (found != exact_.end()) return found->second;
-  const bool r = reached(bgr);
-  exact_.emplace(colour, r);
-  return r;
+  constexpr std::size_t kRecent = 1 << 14;
+  if (recent_.empty()) recent_.assign(kRecent, -1);
+  std::int32_t& slot = recent_[(static_cast<std::uint32_t>(colour) * 2654435761u >> 18) % kRecent];
+  if (slot >= 0 && (slot & 0xffffff) == colour) return (slot >> 24) != 0;
+  bool answer = bound(bgr);
+  if (answer && !draws_.empty()) {
+    const auto found = exact_.find(colour);
+    if (found != exact_.end()) {
+      answer = found->second;
+    } else {
+      answer = reached(bgr);
+      exact_.emplace(colour, answer);
+    }
+  }
+  slot = colour | (answer ? 1 << 24 : 0);
+  return answer;
 }
 
 bool NoisyClasses::reached(const std::uint8_t* bgr) const {

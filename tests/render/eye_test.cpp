@@ -31,6 +31,27 @@ WorldSnapshot behind_box(const Scenario& sc, double gap_m, double along_m) {
   return s;
 }
 
+// The framed source (its edge copied onto a one-pixel frame) gives the border-replicated
+// remap's image exactly, corners (rays beyond the source) included.
+TEST(Eye, FramedSourceGivesTheSameImage) {
+  const Scenario sc = arena1();
+  for (double hfov : {131.0, 94.0}) {
+    EyeCameraConfig eye = sc.eye;
+    eye.lens = EyeLens::kEquisolid;
+    eye.hfov_rad = deg(hfov);
+    const EyeLensMap map(eye);
+    const cv::Size size = map.source_size();
+    cv::Mat source(size, CV_8UC4), framed(size.height + 2, size.width + 2, CV_8UC4);
+    cv::randu(source, 0, 256);
+    source.copyTo(framed(cv::Rect(1, 1, size.width, size.height)));
+    EyeLensMap::replicate_edge(framed);
+    cv::Mat a, b;
+    map.apply(source, a);
+    map.apply_framed(framed, b);
+    EXPECT_EQ(cv::norm(a, b, cv::NORM_INF), 0.0) << hfov;
+  }
+}
+
 TEST(Eye, FrameShape) {
   const Scenario sc = arena1();
   SceneRenderer r(context(), sc);

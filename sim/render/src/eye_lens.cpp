@@ -49,6 +49,31 @@ EyeLensMap::EyeLensMap(const EyeCameraConfig& eye)
     }
   }
   cv::convertMaps(mx, my, map1_, map2_, CV_16SC2);
+  framed_map1_.create(map1_.size(), map1_.type());
+  const int w = source_.size.width, h = source_.size.height;
+  for (int v = 0; v < map1_.rows; ++v) {
+    const auto* in = map1_.ptr<cv::Vec2s>(v);
+    auto* out = framed_map1_.ptr<cv::Vec2s>(v);
+    for (int u = 0; u < map1_.cols; ++u) {
+      out[u][0] = static_cast<short>(std::clamp<int>(in[u][0], -1, w - 1) + 1);
+      out[u][1] = static_cast<short>(std::clamp<int>(in[u][1], -1, h - 1) + 1);
+    }
+  }
+}
+
+void EyeLensMap::apply_framed(const cv::Mat& framed_rgba, cv::Mat& eye_rgba) const {
+  cv::remap(framed_rgba, eye_rgba, framed_map1_, map2_, cv::INTER_LINEAR, cv::BORDER_REPLICATE);
+}
+
+void EyeLensMap::replicate_edge(cv::Mat& framed) {
+  const int w = framed.cols, h = framed.rows;
+  for (int y = 1; y < h - 1; ++y) {
+    auto* row = framed.ptr<cv::Vec4b>(y);
+    row[0] = row[1];
+    row[w - 1] = row[w - 2];
+  }
+  framed.row(1).copyTo(framed.row(0));
+  framed.row(h - 2).copyTo(framed.row(h - 1));
 }
 
 void EyeLensMap::apply(const cv::Mat& source_rgba, cv::Mat& eye_rgba) const {

@@ -638,14 +638,19 @@ void SceneRenderer::render_eye(const WorldSnapshot& snap, int robot_index, Image
       projection(cam.K, cam.width_px, cam.height_px, cam.near_m, cam.far_m) * view(cam);
   // The robot's own body is behind the lens plane, so drawing all robots is correct.
   m.draw(vp, snap, true, true);
-  m.eye_source_rgba.create(cam.height_px, cam.width_px, CV_8UC4);
-  target.read_rgba(m.eye_source_rgba.data);
   cv::Mat rgb(eye.height_px, eye.width_px, CV_8UC3, out.rgb.data());
   if (m.eye_lens.pinhole()) {
+    m.eye_source_rgba.create(cam.height_px, cam.width_px, CV_8UC4);
+    target.read_rgba(m.eye_source_rgba.data);
     cv::cvtColor(m.eye_source_rgba, rgb, cv::COLOR_RGBA2RGB);
     return;
   }
-  m.eye_lens.apply(m.eye_source_rgba, m.eye_rgba);
+  // Read inside a one-pixel frame: the lens's remap then never takes its border path.
+  m.eye_source_rgba.create(cam.height_px + 2, cam.width_px + 2, CV_8UC4);
+  target.read_rgba_rect(0, 0, cam.width_px, cam.height_px, m.eye_source_rgba.ptr(1, 1),
+                        cam.width_px + 2);
+  EyeLensMap::replicate_edge(m.eye_source_rgba);
+  m.eye_lens.apply_framed(m.eye_source_rgba, m.eye_rgba);
   cv::cvtColor(m.eye_rgba, rgb, cv::COLOR_RGBA2RGB);
 }
 

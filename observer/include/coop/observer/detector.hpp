@@ -190,6 +190,8 @@ class NoisyClasses {
   int up_, down_;
   std::vector<cv::Vec3s> draws_;  ///< smallest first: a colour in a class stops at the first
   mutable std::unordered_map<int, bool> exact_;  ///< colour (B | G << 8 | R << 16) → reached
+  /// The last answers, direct-mapped by colour: colour | answer << 24, or −1 when empty.
+  mutable std::vector<std::int32_t> recent_;
   mutable cv::Mat noisy_;
   mutable std::vector<cv::Mat> bits_;
 };

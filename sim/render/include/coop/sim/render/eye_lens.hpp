@@ -29,6 +29,12 @@ class EyeLensMap {
   /// The eye image (RGBA8, the eye's size) from a source frame (RGBA8, source_size()). Rays
   /// beyond the source's reach (the image corners) take the nearest source pixel.
   void apply(const cv::Mat& source_rgba, cv::Mat& eye_rgba) const;
+  /// The same from a source framed by a one-pixel copy of its edge pixels (RGBA8,
+  /// source_size() + 2 each way; replicate_edge makes the frame): every tap then lies inside,
+  /// the remap's fast path. Not for a pinhole lens.
+  void apply_framed(const cv::Mat& framed_rgba, cv::Mat& eye_rgba) const;
+  /// Copies the edge pixels of `framed`'s interior onto its one-pixel frame.
+  static void replicate_edge(cv::Mat& framed);
 
   /// Where a ray (camera frame: x right, y down, z forward) lands in the eye image, pixels.
   cv::Point2d project(const cv::Vec3d& ray) const;
@@ -38,6 +44,9 @@ class EyeLensMap {
   double f_ = 0.0;
   EyeSource source_;
   cv::Mat map1_, map2_;  ///< fixed-point remap tables (cv::convertMaps)
+  /// map1_ for the framed source: the integer parts clamped to −1 … size − 1 (where both taps
+  /// read the edge pixel, as the border replication made them) and shifted by the frame.
+  cv::Mat framed_map1_;
 };
 
 }  // namespace coop::sim::render
