@@ -1,5 +1,6 @@
 #include "coop/behaviors/red_blob.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
@@ -48,43 +49,6 @@ bool is_red(std::uint8_t r, std::uint8_t g, std::uint8_t b, const RedBlobConfig&
 }
 
 namespace {
-
-// is_red as a table: for red the largest channel r and the smallest m, the largest |g − b| that
-// passes (−1: none does). The hue grows with |g − b| and is symmetric in its sign, so this is
-// is_red exactly. Entries are filled on first use; one table per thread, for the last config.
-constexpr std::int16_t kUnknown = -2;
-
-class RedTable {
- public:
-  /// Before a frame: forgets the entries when the thresholds changed.
-  void use(const RedBlobConfig& config) {
-    if (config.hue_tolerance_rad == config_.hue_tolerance_rad &&
-        config.min_saturation == config_.min_saturation && config.min_value == config_.min_value)
-      return;
-    config_ = config;
-    limit_.assign(limit_.size(), kUnknown);
-  }
-  bool is_red(std::uint8_t r, std::uint8_t g, std::uint8_t b) {
-    if (r <= g || r <= b) return false;
-    const int min_c = g < b ? g : b, d = g < b ? b - g : g - b;
-    std::int16_t& limit = limit_[static_cast<std::size_t>(r) * 256 + min_c];
-    if (limit == kUnknown) fill(limit, r, min_c);
-    return d <= limit;
-  }
-
- private:
-  void fill(std::int16_t& limit, int r, int min_c) const {
-    // The other channels lie in min_c … r − 1, so |g − b| < r − min_c.
-    limit = -1;
-    const int top = r - 1 - min_c;
-    while (limit < top &&
-           coop::is_red(static_cast<std::uint8_t>(r), static_cast<std::uint8_t>(min_c + limit + 1),
-                        static_cast<std::uint8_t>(min_c), config_))
-      ++limit;
-  }
-  RedBlobConfig config_;
-  std::vector<std::int16_t> limit_ = std::vector<std::int16_t>(256 * 256, kUnknown);
-};
 
 struct Component {
   int pixels = 0;
@@ -166,9 +130,13 @@ RedBlob detect_red_blob(const ImageRgb& frame, const RedBlobConfig& config) {
   }
   const int w = frame.width_px, h = frame.height_px;
   std::vector<std::uint8_t> red(pixels, 0);
-  thread_local RedTable red_table;
-  RedTable& table = red_table;
-  table.use(config);
+  // A saturation below `keep`/1024 is below min_saturation whatever the rounding: most of a
+  // frame (floor, walls) is rejected in integers before is_red's divisions.
+  const int keep =
+      config.min_saturation > 0.0
+          ? std::max(
+                0, static_cast<int>(std::floor(std::min(config.min_saturation, 1.0) * 1024.0)) - 1)
+          : 0;
   // Whole numbers: the sum is the one a double accumulates, exactly (far below 2^53).
   std::uint64_t sum_value = 0;
   const std::uint8_t* p = frame.rgb.data();
@@ -176,7 +144,8 @@ RedBlob detect_red_blob(const ImageRgb& frame, const RedBlobConfig& config) {
     const std::uint8_t r = p[0], g = p[1], b = p[2];
     const std::uint8_t max_c = r > g ? (r > b ? r : b) : (g > b ? g : b);
     sum_value += max_c;
-    if (table.is_red(r, g, b)) {
+    if (r <= g || r <= b || (r - (g < b ? g : b)) * 1024 < r * keep) continue;
+    if (is_red(r, g, b, config)) {
       red[i] = 1;
       ++blob.red_pixels;
     }
