@@ -1,5 +1,6 @@
 #include "coop/behaviors/red_blob.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
@@ -129,18 +130,27 @@ RedBlob detect_red_blob(const ImageRgb& frame, const RedBlobConfig& config) {
   }
   const int w = frame.width_px, h = frame.height_px;
   std::vector<std::uint8_t> red(pixels, 0);
-  double sum_value = 0.0;
+  // A saturation below `keep`/1024 is below min_saturation whatever the rounding: most of a
+  // frame (floor, walls) is rejected in integers before is_red's divisions.
+  const int keep =
+      config.min_saturation > 0.0
+          ? std::max(
+                0, static_cast<int>(std::floor(std::min(config.min_saturation, 1.0) * 1024.0)) - 1)
+          : 0;
+  // Whole numbers: the sum is the one a double accumulates, exactly (far below 2^53).
+  std::uint64_t sum_value = 0;
   const std::uint8_t* p = frame.rgb.data();
   for (std::size_t i = 0; i < pixels; ++i, p += 3) {
     const std::uint8_t r = p[0], g = p[1], b = p[2];
     const std::uint8_t max_c = r > g ? (r > b ? r : b) : (g > b ? g : b);
     sum_value += max_c;
+    if (r <= g || r <= b || (r - (g < b ? g : b)) * 1024 < r * keep) continue;
     if (is_red(r, g, b, config)) {
       red[i] = 1;
       ++blob.red_pixels;
     }
   }
-  blob.mean_value = sum_value / (255.0 * static_cast<double>(pixels));
+  blob.mean_value = static_cast<double>(sum_value) / (255.0 * static_cast<double>(pixels));
   const Component largest = blob.red_pixels > 0 ? largest_component(red, w, h) : Component{};
   finish(blob, w, h, largest.pixels, largest.pixels > 0 ? largest.sum_x / largest.pixels : 0.0,
          largest.pixels > 0 ? largest.sum_y / largest.pixels : 0.0, config);
