@@ -7,3 +7,6 @@ coop_add_test(render_tests
 # The shipped scenario files, through the scenario loader.
 coop_add_test(render_scenario_tests SOURCES scenario_files_test.cpp LIBS coop::render coop::scenario)
 coop_add_benchmark(bench_render SOURCES bench_render.cpp LIBS coop::render)
+# The lens map against its earlier whole-frame construction (lens.hpp is internal to render).
+coop_add_test(render_lens_tests SOURCES lens_test.cpp LIBS coop::render)
+target_include_directories(render_lens_tests PRIVATE ${PROJECT_SOURCE_DIR}/sim/render/src)

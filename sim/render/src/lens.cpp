@@ -62,12 +62,9 @@ LensWarp::LensWarp(const CameraModel& camera)
   const int w = camera.width_px, h = camera.height_px;
   const double fx = camera.K(0, 0), fy = camera.K(1, 1);
   const double cx = camera.K(0, 2), cy = camera.K(1, 2);
-  // Undistorted position of every frame pixel, in pixels relative to the principal point.
-  cv::Mat ux(h, w, CV_32F), uy(h, w, CV_32F);
   // Exact undistortion on a grid every kStep pixels, bilinear in between: the map is smooth
   // (its second derivative is below 1e-3 px/px² even for strong barrel lenses, so the
   // interpolation error stays under 0.01 px) and this is 64× fewer Newton solves.
-  constexpr int kStep = 8;
   const int gw = (w - 1) / kStep + 2, gh = (h - 1) / kStep + 2;
   cv::Mat gx(gh, gw, CV_64F), gy(gh, gw, CV_64F);
   for (int j = 0; j < gh; ++j) {
@@ -79,26 +76,25 @@ LensWarp::LensWarp(const CameraModel& camera)
       gy.at<double>(j, i) = fy * guess.y;
     }
   }
+  // Undistorted position of every frame pixel, in pixels relative to the principal point, one
+  // row at a time: its extremes first, then (the same values again) shifted and converted.
+  // Two row buffers instead of two frame-sized float maps and their five whole-frame passes.
+  cv::Mat ux(1, w, CV_32F), uy(1, w, CV_32F);
+  AlongRows along(w);
+  float u_lo = 0.0f, u_hi = 0.0f, v_lo = 0.0f, v_hi = 0.0f;
   for (int v = 0; v < h; ++v) {
-    const int j = v / kStep;
-    const double b = static_cast<double>(v - j * kStep) / kStep;
-    auto* px = ux.ptr<float>(v);
-    auto* py = uy.ptr<float>(v);
+    undistorted_row(gx, gy, v, along, ux, uy);
+    const auto* px = ux.ptr<float>();
+    const auto* py = uy.ptr<float>();
+    if (v == 0) u_lo = u_hi = px[0], v_lo = v_hi = py[0];
     for (int u = 0; u < w; ++u) {
-      const int i = u / kStep;
-      const double a = static_cast<double>(u - i * kStep) / kStep;
-      auto lerp2 = [&](const cv::Mat& g) {
-        const double top = (1 - a) * g.at<double>(j, i) + a * g.at<double>(j, i + 1);
-        const double bottom = (1 - a) * g.at<double>(j + 1, i) + a * g.at<double>(j + 1, i + 1);
-        return (1 - b) * top + b * bottom;
-      };
-      px[u] = static_cast<float>(lerp2(gx));
-      py[u] = static_cast<float>(lerp2(gy));
+      u_lo = std::min(u_lo, px[u]);
+      u_hi = std::max(u_hi, px[u]);
+      v_lo = std::min(v_lo, py[u]);
+      v_hi = std::max(v_hi, py[u]);
     }
   }
-  double u_min, u_max, v_min, v_max;
-  cv::minMaxLoc(ux, &u_min, &u_max);
-  cv::minMaxLoc(uy, &v_min, &v_max);
+  const double u_min = u_lo, u_max = u_hi, v_min = v_lo, v_max = v_hi;
   // Two pixels of margin for bilinear sampling.
   const double pad = 2.0;
   const double new_cx = std::ceil(-u_min + pad), new_cy = std::ceil(-v_min + pad);
@@ -111,30 +107,81 @@ LensWarp::LensWarp(const CameraModel& camera)
   // Keep the sub-pixel part of the principal point so the two images agree exactly.
   const double sx = new_cx + (cx - std::floor(cx)), sy = new_cy + (cy - std::floor(cy));
   K_ = cv::Matx33d(fx, 0.0, sx, 0.0, fy, sy, 0.0, 0.0, 1.0);
-  ux += sx;
-  uy += sy;
-  cv::convertMaps(ux, uy, map1_, map2_, CV_16SC2);
-  build_tile_taps();
+  map1_.create(h, w, CV_16SC2);
+  map2_.create(h, w, CV_16UC1);
+  start_tile_taps();
+  along.j = -1;
+  for (int v = 0; v < h; ++v) {
+    undistorted_row(gx, gy, v, along, ux, uy);
+    ux += sx;  // float + (float)sx, as on the whole map
+    uy += sy;
+    cv::Mat m1 = map1_.row(v), m2 = map2_.row(v);
+    cv::convertMaps(ux, uy, m1, m2, CV_16SC2);  // writes into the rows: same size and type
+    add_tile_taps(v);
+  }
 }
 
-void LensWarp::build_tile_taps() {
-  const int w = map1_.cols, h = map1_.rows;
-  tiles_x_ = (w + kTile - 1) / kTile;
-  tiles_y_ = (h + kTile - 1) / kTile;
+// Grid row j interpolated along u, for every frame column: (1 − a)·g(j, i) + a·g(j, i + 1).
+void LensWarp::grid_row_along(const cv::Mat& g, int j, std::vector<double>& out) {
+  const double* r = g.ptr<double>(j);
+  for (std::size_t u = 0; u < out.size(); ++u) {
+    const int i = static_cast<int>(u) / kStep;
+    const double a = static_cast<double>(static_cast<int>(u) - i * kStep) / kStep;
+    out[u] = (1 - a) * r[i] + a * r[i + 1];
+  }
+}
+
+// Frame row v of the bilinear interpolation of the grid (gx, gy), into the 1 × w float rows
+// (ux, uy): (1 − b)·top + b·bottom, top and bottom being grid rows j and j + 1 along u.
+void LensWarp::undistorted_row(const cv::Mat& gx, const cv::Mat& gy, int v, AlongRows& along,
+                               cv::Mat& ux, cv::Mat& uy) {
+  const int j = v / kStep;
+  if (along.j != j) {
+    if (along.j >= 0 && along.j == j - 1) {  // the last bottom row is this top row
+      along.top_x.swap(along.bottom_x);
+      along.top_y.swap(along.bottom_y);
+    } else {
+      grid_row_along(gx, j, along.top_x);
+      grid_row_along(gy, j, along.top_y);
+    }
+    along.j = j;
+    grid_row_along(gx, j + 1, along.bottom_x);
+    grid_row_along(gy, j + 1, along.bottom_y);
+  }
+  const double b = static_cast<double>(v - j * kStep) / kStep;
+  auto* px = ux.ptr<float>();
+  auto* py = uy.ptr<float>();
+  for (int u = 0; u < ux.cols; ++u) {
+    px[u] = static_cast<float>((1 - b) * along.top_x[u] + b * along.bottom_x[u]);
+    py[u] = static_cast<float>((1 - b) * along.top_y[u] + b * along.bottom_y[u]);
+  }
+}
+
+void LensWarp::start_tile_taps() {
+  tiles_x_ = (map1_.cols + kTile - 1) / kTile;
+  tiles_y_ = (map1_.rows + kTile - 1) / kTile;
   tile_taps_.assign(static_cast<std::size_t>(tiles_x_) * tiles_y_,
                     TapBounds{INT32_MAX, INT32_MAX, INT32_MIN, INT32_MIN});
-  for (int v = 0; v < h; ++v) {
-    const auto* xy = map1_.ptr<cv::Vec2s>(v);
-    TapBounds* row = &tile_taps_[static_cast<std::size_t>(v / kTile) * tiles_x_];
-    for (int u = 0; u < w; ++u) {
-      // A bilinear tap pair starts at the integer part; BORDER_REPLICATE clamps into the image.
-      TapBounds& t = row[u / kTile];
-      const int x = xy[u][0], y = xy[u][1];
-      t.x0 = std::min(t.x0, std::clamp(x, 0, size_.width - 1));
-      t.y0 = std::min(t.y0, std::clamp(y, 0, size_.height - 1));
-      t.x1 = std::max(t.x1, std::clamp(x + 1, 0, size_.width - 1));
-      t.y1 = std::max(t.y1, std::clamp(y + 1, 0, size_.height - 1));
+}
+
+void LensWarp::add_tile_taps(int v) {
+  const auto* xy = map1_.ptr<cv::Vec2s>(v);
+  TapBounds* t = &tile_taps_[static_cast<std::size_t>(v / kTile) * tiles_x_];
+  for (int u0 = 0; u0 < map1_.cols; u0 += kTile, ++t) {
+    // A bilinear tap pair starts at the integer part; BORDER_REPLICATE clamps into the image.
+    // Clamping is monotone, so the clamped extremes are the extremes clamped.
+    const int u1 = std::min(map1_.cols, u0 + kTile);
+    int x_lo = xy[u0][0], x_hi = x_lo, y_lo = xy[u0][1], y_hi = y_lo;
+    for (int u = u0 + 1; u < u1; ++u) {
+      x_lo = std::min<int>(x_lo, xy[u][0]);
+      x_hi = std::max<int>(x_hi, xy[u][0]);
+      y_lo = std::min<int>(y_lo, xy[u][1]);
+      y_hi = std::max<int>(y_hi, xy[u][1]);
     }
+    t->x0 = std::min(t->x0, std::clamp(x_lo, 0, size_.width - 1));
+    t->y0 = std::min(t->y0, std::clamp(y_lo, 0, size_.height - 1));
+    t->x1 = std::max(t->x1, std::clamp(x_hi + 1, 0, size_.width - 1));
+    t->y1 = std::max(t->y1, std::clamp(y_hi + 1, 0, size_.height - 1));
   }
 }
 
@@ -187,10 +234,10 @@ SensorNoise::SensorNoise(cv::Size frame, double sd, std::uint64_t seed) : rng_(s
     row.convertTo(out, CV_8SC3);
   }
   if (lowest >= -128.0 && highest <= 127.0) {
-    double lo = 0.0, hi = 0.0;
-    cv::minMaxLoc(field_.reshape(1), &lo, &hi);
-    up_ = std::max(0, static_cast<int>(hi));
-    down_ = std::max(0, -static_cast<int>(lo));
+    // Rounding is monotone, so the rounded field's extremes are the extremes rounded (as
+    // convertTo rounds: to nearest, ties to even); no second pass over the field.
+    up_ = std::max(0, cvRound(highest));
+    down_ = std::max(0, -cvRound(lowest));
     return;
   }
   field_.release();

@@ -29,9 +29,24 @@ class LensWarp {
   /// A frame rectangle holding every frame pixel whose bilinear taps (border-replicated) touch
   /// `pinhole_rect`: outside it, a change inside `pinhole_rect` cannot show. Not for identity().
   cv::Rect affected(const cv::Rect& pinhole_rect) const;
+  /// The fixed-point map (CV_16SC2 + CV_16UC1, as cv::convertMaps makes); empty for identity().
+  const cv::Mat& map1() const { return map1_; }
+  const cv::Mat& map2() const { return map2_; }
+  /// Frame pixels between undistortion grid nodes (the map is bilinear in between).
+  static constexpr int kStep = 8;
 
  private:
-  void build_tile_taps();
+  // Two grid rows interpolated along the frame's columns, for the frame rows between them.
+  struct AlongRows {
+    explicit AlongRows(int w) : top_x(w), bottom_x(w), top_y(w), bottom_y(w) {}
+    int j = -1;
+    std::vector<double> top_x, bottom_x, top_y, bottom_y;
+  };
+  static void grid_row_along(const cv::Mat& g, int j, std::vector<double>& out);
+  static void undistorted_row(const cv::Mat& gx, const cv::Mat& gy, int v, AlongRows& along,
+                              cv::Mat& ux, cv::Mat& uy);
+  void start_tile_taps();
+  void add_tile_taps(int v);
   bool identity_ = true;
   cv::Matx33d K_;
   cv::Size size_;
