@@ -74,3 +74,5 @@ behavior:
   backoff_after_push: 1         # re-dock after every push (docs/behaviors.md, "After a push")
   backoff_distance_m: 0.10      # back out of I_min's range, so APPROACH re-aims at the marker (docs/calibration.md)
   backoff_look_m: 0.15          # no red there: reverse on until the box's end is in the lens (docs/behaviors.md)
+  narrow_end_go_around: 1       # at the box's narrow end, go round to a long face (docs/behaviors.md)
+  align_yield_docked: 1         # an ALIGN yield leaves the peer its turn once re-docked (docs/behaviors.md)

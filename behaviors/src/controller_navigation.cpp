@@ -108,6 +108,10 @@ Next Search::tick(StateContext& c, double now_s) {
 
 void GoAround::enter(StateContext& c, double now_s, bool /*resuming*/) {
   c.wrong_end.forget();  // it will dock elsewhere
+  to_long_face_ = c.around_to_long_face;
+  c.around_to_long_face = false;
+  side_ = 1;
+  reversed_ = false;
   step_ = Step::kCloseIn;
   deadline_s_ = now_s + c.params().go_around_timeout_s;
   correct_since_s_ = -1.0;
@@ -166,26 +170,28 @@ Next GoAround::close_in(StateContext& c, double target, double now_s) {
 }
 
 Next GoAround::follow(StateContext& c, double target, double now_s) {
-  // Follow the outline with the box on the right, like wall following.
+  // Follow the outline with the box on one side (side_ +1: right), like wall following.
   const BehaviorParams& p = c.params();
   const Senses& s = c.senses();
+  const bool right = side_ > 0;
   const double lost = ir_value_at_distance(p.go_around_lost_ratio * p.go_around_distance_m);
-  const int left_front = s.ir.value[IrReadings::kFrontLeft];
+  const int far_front = s.ir.value[right ? IrReadings::kFrontLeft : IrReadings::kFrontRight];
   const int front = s.ir.value[IrReadings::kFront];
-  const int right_front = s.ir.value[IrReadings::kFrontRight];
-  const int right = s.ir.value[IrReadings::kRight];
+  const int near_front = s.ir.value[right ? IrReadings::kFrontRight : IrReadings::kFrontLeft];
+  const int near = s.ir.value[right ? IrReadings::kRight : IrReadings::kLeft];
   const double v = p.go_around_speed_fraction * p.cruise_speed_mps;
-  if (std::max(std::max(left_front, front), std::max(right_front, right)) >= lost) {
+  if (std::max(std::max(far_front, front), std::max(near_front, near)) >= lost) {
     contact_s_ = now_s;
   }
-  if (front >= target || left_front >= target) {
-    c.drive(-p.turn_speed_mps, p.turn_speed_mps);  // blocked ahead: turn left
-  } else if (right >= lost || right_front >= lost) {
-    const double u = clamp(2.0 * (std::max(right, right_front) - target) / target,
+  if (front >= target || far_front >= target) {
+    // Blocked ahead: turn away from the box side.
+    drive_sided(c, -p.turn_speed_mps, p.turn_speed_mps);
+  } else if (near >= lost || near_front >= lost) {
+    const double u = clamp(2.0 * (std::max(near, near_front) - target) / target,
                            -p.go_around_steer_max, p.go_around_steer_max);
-    c.drive(v * (1.0 - u), v * (1.0 + u));  // too near → veer left, too far → veer right
+    drive_sided(c, v * (1.0 - u), v * (1.0 + u));  // too near → veer off, too far → veer in
   } else {
-    c.drive(v, p.go_around_arc_fraction * v);  // lost the side: arc right around the box's end
+    drive_sided(c, v, p.go_around_arc_fraction * v);  // lost the side: arc round the box's end
   }
   if (now_s - contact_s_ >= p.go_around_lost_s) {
     return go_to(BehaviorState::kSearch, "go-around: lost the box");
@@ -195,17 +201,41 @@ Next GoAround::follow(StateContext& c, double target, double now_s) {
           p.go_around_max_range * distance_px(s.points.marker_a, s.points.marker_b)) {
     return go_to(BehaviorState::kSearch, "go-around: left the box");
   }
-  const bool correct =
+  bool correct =
       s.self.valid && s.box.valid && !robot_on_wrong_side(s.points, s.self, p.wrong_side_margin_px);
+  if (to_long_face_ && s.self.valid && s.box.valid) {
+    // Come from the box's narrow end: past an end is no place to dock, beside a long face is.
+    const double f = along_box_fraction(s.points, s.self);
+    const bool beside = f >= 0.0 && f <= 1.0;
+    if (beside && !correct && !reversed_) {
+      // Round the end onto the goal side: the short way to the far side is back round that end.
+      reversed_ = true;
+      side_ = -side_;
+      correct_since_s_ = -1.0;
+      step_ = Step::kSpin;
+      step_deadline_s_ = now_s + c.spin(kPi);
+      return stay();
+    }
+    correct = correct && beside;
+  }
   if (!correct) {
     correct_since_s_ = -1.0;
   } else if (correct_since_s_ < 0.0) {
     correct_since_s_ = now_s;
   } else if (now_s - correct_since_s_ >= p.go_around_extra_s) {
-    spin(c, -0.5 * kPi, now_s);  // face the box again
+    spin(c, -side_ * 0.5 * kPi, now_s);  // face the box again
     step_ = Step::kTurnIn;
   }
   return stay();
+}
+
+void GoAround::drive_sided(StateContext& c, double left_mps, double right_mps) {
+  // Written for the box on the right; with it on the left the wheels swap.
+  if (side_ > 0) {
+    c.drive(left_mps, right_mps);
+  } else {
+    c.drive(right_mps, left_mps);
+  }
 }
 
 }  // namespace states

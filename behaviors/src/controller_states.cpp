@@ -116,11 +116,25 @@ Next Reposition::tick(StateContext& c, double now_s) {
     case SquareUp::Result::kDocked:
       return go_to(BehaviorState::kReadyToPush, "IR front > max, FL ~ FR");
     case SquareUp::Result::kNotAFace:
+      if (beyond_box_end(c)) {
+        c.around_to_long_face = true;
+        return go_to(BehaviorState::kGoAround, "narrow obstacle at the box's end: go round");
+      }
       return go_to(BehaviorState::kBackoff, "narrow obstacle, not the box");
     case SquareUp::Result::kMoving:
       break;
   }
   return stay();
+}
+
+bool Reposition::beyond_box_end(const StateContext& c) const {
+  // The box's end face is narrower than the robot: no square docking there. The Observer tells
+  // the end from a narrow obstacle elsewhere (the peer): our marker lies past one of the box's.
+  const Senses& s = c.senses();
+  if (c.params().narrow_end_go_around == 0 || !s.self.valid || !s.box.valid) return false;
+  if (!(distance_px(s.points.marker_a, s.points.marker_b) > 0.0)) return false;
+  const double f = along_box_fraction(s.points, s.self);
+  return f < 0.0 || f > 1.0;
 }
 
 void ReadyToPush::enter(StateContext& c, double now_s, bool /*resuming*/) {
@@ -202,6 +216,11 @@ Next AlignBox::tick(StateContext& c, double now_s) {
 Next AlignBox::decide(StateContext& c, double now_s) {
   const BehaviorParams& p = c.params();
   const BoxMeasure& box = c.senses().box;
+  if (yield_pending_ && p.align_yield_docked != 0) {
+    // Back at the box after yielding: now leave the peer its turn.
+    yield_until_s_ = now_s + p.align_yield_s;
+  }
+  yield_pending_ = false;
   const bool held = c.any_peer(Status::kActive) || now_s < yield_until_s_;
   if (!held && box.valid && memory_says_wrong_end(c)) yield_until_s_ = now_s + p.align_yield_s;
   if (held || now_s < yield_until_s_) {
@@ -240,6 +259,7 @@ Next AlignBox::settle(StateContext& c, double now_s) {
     return stay();
   }
   yield_until_s_ = now_s + p.align_yield_s;
+  yield_pending_ = true;
   c.wrong_end.sign = saved_.d1_px > saved_.d2_px ? 1 : -1;
   c.wrong_end.left_turn = false;
   return go_to(BehaviorState::kBackoff, "delta did not shrink: yield");

@@ -88,6 +88,9 @@ class StateContext {
   /// Pushes started (COOPERATIVE PUSH and ALIGN BOX).
   int pushes = 0;
   WrongEndMemory wrong_end;
+  /// REPOSITION met the box's narrow end (narrow_end_go_around): the next GO AROUND BOX goes
+  /// on to a long face. GO AROUND BOX reads and clears it on entry.
+  bool around_to_long_face = false;
   /// D1, D2, Δ of the box at rest when READY TO PUSH last decided, or a COOPERATIVE PUSH last
   /// started (frames taken during a push show the box turning): what a blind robot goes on.
   BoxMeasure decided;

@@ -54,6 +54,8 @@ class Reposition : public State {
   Next tick(StateContext& c, double now_s) override;
 
  private:
+  bool beyond_box_end(const StateContext& c) const;  ///< our marker past one of the box's
+
   double deadline_s_ = 0.0;
   SquareUp square_;
 };
@@ -87,6 +89,7 @@ class AlignBox : public State {
   double push_end_s_ = 0.0;      ///< the running push ends here
   double square_end_s_ = 0.0;    ///< squaring up between pushes gives up here
   double yield_until_s_ = -1.0;  ///< our hold-off after yielding; outlives the visit
+  bool yield_pending_ = false;   ///< yielded; align_yield_docked: the hold-off starts docked
   BoxMeasure saved_;             ///< D1, D2 before the push
   IrBaseline baseline_;
   PushSettle settle_;
@@ -142,12 +145,16 @@ class GoAround : public State {
   Next close_in(StateContext& c, double target, double now_s);
   Next follow(StateContext& c, double target, double now_s);
   void spin(StateContext& c, double ccw_rad, double now_s);
+  void drive_sided(StateContext& c, double left_mps, double right_mps);
 
   Step step_ = Step::kCloseIn;
+  int side_ = 1;  ///< +1: the box on our right; −1: on our left (turned back once)
+  bool reversed_ = false;
   double step_deadline_s_ = 0.0;
   double deadline_s_ = 0.0;        ///< the whole go-around gives up here
   double correct_since_s_ = -1.0;  ///< on the correct side since (−1: not)
   double contact_s_ = 0.0;         ///< the box last within IR range
+  bool to_long_face_ = false;      ///< entered at the box's narrow end: stop beside a long face
 };
 
 class Jerk : public State {

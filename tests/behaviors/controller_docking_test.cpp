@@ -174,6 +174,35 @@ TEST(Reposition, PressedAgainstThePeerBacksOff) {
   EXPECT_EQ(rig.last_transition().stimulus, "narrow obstacle, not the box");
 }
 
+// The front sensor against something narrow (both diagonals on the floor) with the robot's
+// top LED at `self`: the rig's box lies along x from marker A (400, 300) to marker B (600, 300).
+void meet_narrow_obstacle(Rig& rig, int narrow_end_go_around, PixelPoint self) {
+  rig.params.narrow_end_go_around = narrow_end_go_around;
+  rig.robot.set_front_ir(105, 1010, 90);
+  rig.robot.observer().robots.push_back(RobotPoint{1, self});
+  rig.start(BehaviorState::kReposition);
+  rig.tick();
+  rig.tick();
+}
+
+TEST(Reposition, AtTheBoxsNarrowEndGoesRoundToALongFace) {
+  // Past marker B, in line with the box: the end face, narrower than the robot. Backing off
+  // would only bring APPROACH back to the same end; GO AROUND BOX takes it to a long face.
+  Rig rig;
+  meet_narrow_obstacle(rig, 1, PixelPoint{650, 300, true});
+  EXPECT_EQ(rig.state(), BehaviorState::kGoAround);
+  EXPECT_EQ(rig.last_transition().stimulus, "narrow obstacle at the box's end: go round");
+  // Beside a long face the narrow thing is the peer: back off, as the thesis does.
+  Rig beside;
+  meet_narrow_obstacle(beside, 1, PixelPoint{500, 340, true});
+  EXPECT_EQ(beside.state(), BehaviorState::kBackoff);
+  EXPECT_EQ(beside.last_transition().stimulus, "narrow obstacle, not the box");
+  // Switched off: the thesis's BACKOFF at the end too.
+  Rig off;
+  meet_narrow_obstacle(off, 0, PixelPoint{650, 300, true});
+  EXPECT_EQ(off.state(), BehaviorState::kBackoff);
+}
+
 TEST(Reposition, AtTheBoxEndMetAtASlantTurnsTowardTheOuterDiagonal) {
   // Box2D IR at the box's end, turned 27° toward its middle: the front-left diagonal looks past
   // the end (floor), the front-right one along the face. Not the peer: square up, by turning

@@ -117,6 +117,39 @@ TEST(AlignBox, RememberedWrongEndLeavesOneTurnToThePeer) {
   ASSERT_TRUE(rig.run_until([&] { return pushing(rig); }, 2 * rig.params.align_yield_s + 2.0));
 }
 
+// After a wrong-end push (Δ grew) and the BACKOFF, the robot is docked in ALIGN BOX again;
+// returns the time it got there.
+double yield_and_redock(Rig& rig) {
+  start_aligning(rig, kShiftMid);
+  rig.tick();
+  EXPECT_TRUE(pushing(rig));
+  finish_push(rig, kShiftLarge);
+  EXPECT_TRUE(rig.run_until_state(BehaviorState::kBackoff, 2.0));
+  rig.robot.set_frame(test::red_patch_frame(86, 106));
+  test::set_docked(rig.robot);
+  EXPECT_TRUE(rig.run_until_state(BehaviorState::kAlignBox, 3.0));
+  return rig.now_s;
+}
+
+TEST(AlignBox, DockedYieldLeavesThePeerItsTurnAfterTheRedock) {
+  // The hold-off runs from the yield: the BACKOFF and re-dock use it up, and the robot pushes
+  // the wrong end again before its peer has had align_yield_s at the box.
+  Rig from_yield;
+  yield_and_redock(from_yield);
+  const double window_s = from_yield.params.align_yield_s - 0.1;
+  EXPECT_TRUE(from_yield.run_until([&] { return pushing(from_yield); }, window_s));
+  // align_yield_docked: docked again, it leaves the peer align_yield_s for its turn.
+  Rig docked;
+  docked.params.align_yield_docked = 1;
+  const double docked_s = yield_and_redock(docked);
+  EXPECT_FALSE(
+      docked.run_until([&] { return pushing(docked); }, docked.params.align_yield_s - 0.1));
+  EXPECT_EQ(docked.controller->status(), Status::kInactive);
+  // The peer did not take it: by trial again.
+  ASSERT_TRUE(docked.run_until([&] { return pushing(docked); }, 2.0));
+  EXPECT_GE(docked.now_s - docked_s, docked.params.align_yield_s);
+}
+
 TEST(AlignBox, AlignedGoesToCooperativePush) {
   Rig rig;
   start_aligning(rig, kShiftMid);

@@ -55,6 +55,11 @@ TEST(TraceBytes, ReferencePlatformPixelModeTracesAreMainsBytes) {
   EXPECT_EQ(trace_hash("scenarios/exp_a.yaml", {{"behavior.backoff_look_m", "0"}}),
             0xf5d8bd0238717ecdull);
   EXPECT_EQ(trace_hash("scenarios/exp_a.yaml"), 0xda6abcedc8774b91ull);  // patches, arena 1
+  // The seventh round's switches (narrow_end_go_around, align_yield_docked) act later than
+  // these 12 s; switched off, the bytes are main's before them.
+  EXPECT_EQ(trace_hash("scenarios/exp_a.yaml", {{"behavior.narrow_end_go_around", "0"},
+                                                {"behavior.align_yield_docked", "0"}}),
+            0xda6abcedc8774b91ull);
   EXPECT_EQ(trace_hash("scenarios/exp_c.yaml"), 0x4ab7678695716f67ull);  // cubes, arena 2
 }
 

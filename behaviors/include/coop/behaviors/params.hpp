@@ -88,6 +88,15 @@ struct BehaviorParams {
   /// the same way (sign of D1 − D2) the robot leaves the next ALIGN turn to its peer once,
   /// then tries again; forgotten after GO AROUND BOX and a COOPERATIVE PUSH. 0: the thesis.
   int remember_wrong_end = 0;
+  /// 1: REPOSITION that meets a narrow obstacle while the Observer puts the robot beyond one of
+  /// the box's ends (the end face, narrower than the robot, cannot be docked at) goes round the
+  /// box (GO AROUND BOX) to a long face instead of backing off to re-approach the same end.
+  /// 0: BACKOFF (the thesis's "narrow obstacle").
+  int narrow_end_go_around = 0;
+  /// 1: an ALIGN push that did not shrink Δ yields to the peer for `align_yield_s` from when
+  /// the robot is docked again (READY TO PUSH → ALIGN BOX), so the peer really has its turn;
+  /// 0: from the yield itself, which the BACKOFF and re-dock after the push use up.
+  int align_yield_docked = 0;
   /// What a robot does when the Observer's points go stale (the thesis's future work,
   /// docs/future-work.md): 0 stops and waits for them (the thesis); 1 carries on with its own
   /// eye and IR, keeping the last good Δ decision: it re-docks and pushes together with its peer
