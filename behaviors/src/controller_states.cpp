@@ -155,9 +155,17 @@ Next ReadyToPush::tick(StateContext& c, double now_s) {
   }
   if (!s.box.valid) {
     // Never decide on garbage: wait for a frame with both markers and the goal.
-    if (now_s >= deadline_s_) return go_to(BehaviorState::kBackoff, "no Observer points");
-    return stay();
+    if (now_s < deadline_s_) return stay();
+    if (p.unseen_box_trial_push != 0 && c.unseen_box_streak >= p.backoff_stuck_count) {
+      // Docked again and again, and a marker stays hidden: turn the box by trial instead.
+      c.unseen_box_streak = 0;
+      c.align_by_trial = true;
+      return go_to(BehaviorState::kAlignBox, "no Observer points again: align by trial");
+    }
+    ++c.unseen_box_streak;
+    return go_to(BehaviorState::kBackoff, "no Observer points");
   }
+  c.unseen_box_streak = 0;
   // The thesis's wrong-side rule, once more now that the robot touches a face: one that slid
   // round the box's end onto the goal side would push the box away from the goal.
   if (s.self.valid && docked_on_goal_side(s.points, s.self, p.wrong_side_margin_px)) {
@@ -170,9 +178,11 @@ Next ReadyToPush::tick(StateContext& c, double now_s) {
   return go_to(BehaviorState::kAlignBox, "delta > threshold");
 }
 
-void AlignBox::enter(StateContext& /*c*/, double now_s, bool /*resuming*/) {
+void AlignBox::enter(StateContext& c, double now_s, bool /*resuming*/) {
   step_ = Step::kDecide;
   entered_s_ = now_s;
+  by_trial_ = c.align_by_trial;
+  c.align_by_trial = false;
 }
 
 Next AlignBox::tick(StateContext& c, double now_s) {
@@ -227,7 +237,7 @@ Next AlignBox::decide(StateContext& c, double now_s) {
     wait_for_peer(c);
     return stay();
   }
-  if (!box.valid) {
+  if (!box.valid && !by_trial_) {
     if (now_s >= entered_s_ + p.observer_wait_s) {
       return go_to(BehaviorState::kBackoff, "no Observer points");
     }
@@ -248,6 +258,8 @@ Next AlignBox::settle(StateContext& c, double now_s) {
     }
     return stay();
   }
+  // Pushed by trial with no Δ to compare: READY TO PUSH decides on the points it now has.
+  if (!saved_.valid) return go_to(BehaviorState::kReadyToPush, "points after a trial push");
   if (box.delta_px <= p.d1d2_threshold_px) return go_to(BehaviorState::kReadyToPush, "aligned");
   if (box.delta_px < saved_.delta_px - p.progress_min_px) {
     // Δ shrank: this end is the right one. The box turned under the robot: square up to

@@ -77,6 +77,8 @@ const BehaviorParamInfo kTable[] = {
     COOP_INT(remember_wrong_end, 0, 1, "1: remember a wrong-end ALIGN push"),
     COOP_INT(narrow_end_go_around, 0, 1, "1: at the box's narrow end, go round to a long face"),
     COOP_INT(align_yield_docked, 0, 1, "1: an ALIGN yield runs from the re-dock"),
+    COOP_INT(unseen_box_trial_push, 0, 1,
+             "1: no Observer points on several dockings in a row: one ALIGN push by trial"),
     COOP_INT(observer_fallback, 0, 1,
              "Observer lost: 0 stop and wait; 1 carry on with the eye, the IR and the last delta"),
     COOP_REAL(observer_fallback_max_s, 0.0, 86400.0,

@@ -85,6 +85,10 @@ class StateContext {
 
   /// BACKOFFs in a row since the robot last docked.
   int backoff_streak = 0;
+  /// READY TO PUSH visits in a row that backed off for want of Observer points.
+  int unseen_box_streak = 0;
+  /// READY TO PUSH sends ALIGN BOX to push by trial without points; ALIGN BOX clears it on entry.
+  bool align_by_trial = false;
   /// Pushes started (COOPERATIVE PUSH and ALIGN BOX).
   int pushes = 0;
   WrongEndMemory wrong_end;

@@ -90,6 +90,7 @@ class AlignBox : public State {
   double square_end_s_ = 0.0;    ///< squaring up between pushes gives up here
   double yield_until_s_ = -1.0;  ///< our hold-off after yielding; outlives the visit
   bool yield_pending_ = false;   ///< yielded; align_yield_docked: the hold-off starts docked
+  bool by_trial_ = false;        ///< unseen_box_trial_push: push once without Observer points
   BoxMeasure saved_;             ///< D1, D2 before the push
   IrBaseline baseline_;
   PushSettle settle_;

@@ -252,6 +252,60 @@ TEST(ReadyToPush, InvalidObserverPointsWait) {
   EXPECT_EQ(rig.state(), BehaviorState::kCooperativePush);  // Δ = 0 with the rig's points
 }
 
+// Docked with marker B hidden (the box end-on to the camera), READY TO PUSH backs off for want
+// of points; the eye then shows red again and the robot re-docks. Returns the stimulus that
+// ends the visit after `dockings` such round trips.
+std::string dock_with_a_hidden_marker(Rig& rig, int dockings) {
+  test::set_docked(rig.robot);
+  rig.robot.observer().marker_b.valid = false;
+  rig.start(BehaviorState::kReadyToPush);
+  for (int i = 0; i < dockings; ++i) {
+    EXPECT_TRUE(rig.run_until_state(BehaviorState::kBackoff, rig.params.observer_wait_s + 0.5));
+    EXPECT_EQ(rig.last_transition().stimulus, "no Observer points");
+    rig.robot.set_frame(test::red_patch_frame(86, 106));
+    EXPECT_TRUE(rig.run_until_state(BehaviorState::kReadyToPush, 5.0));
+  }
+  rig.run_until([&] { return rig.state() != BehaviorState::kReadyToPush; },
+                rig.params.observer_wait_s + 0.5);
+  return rig.last_transition().stimulus;
+}
+
+TEST(ReadyToPush, AMarkerHiddenOnDockingsInARowTurnsTheBoxByTrial) {
+  // Switched off, the robot backs off again and again: it never decides.
+  Rig off;
+  const int streak = off.params.backoff_stuck_count;
+  EXPECT_EQ(dock_with_a_hidden_marker(off, streak), "no Observer points");
+  // unseen_box_trial_push: after backoff_stuck_count such visits it pushes once, ACTIVE.
+  Rig on;
+  on.params.unseen_box_trial_push = 1;
+  EXPECT_EQ(dock_with_a_hidden_marker(on, streak - 1), "no Observer points");
+  Rig rig;
+  rig.params.unseen_box_trial_push = 1;
+  EXPECT_EQ(dock_with_a_hidden_marker(rig, streak), "no Observer points again: align by trial");
+  EXPECT_EQ(rig.state(), BehaviorState::kAlignBox);
+  rig.tick();
+  EXPECT_TRUE(test::pushing(rig));
+  EXPECT_EQ(rig.controller->status(), Status::kActive);
+  // The push turned the box into view: READY TO PUSH decides on the new points.
+  rig.robot.observer().marker_b.valid = true;
+  ASSERT_TRUE(rig.run_until_state(BehaviorState::kReadyToPush,
+                                  rig.params.align_push_s + rig.params.settle_s + 1.0));
+  EXPECT_EQ(rig.last_transition().stimulus, "points after a trial push");
+  rig.tick();
+  EXPECT_EQ(rig.state(), BehaviorState::kCooperativePush);  // Δ = 0 with the rig's points
+}
+
+TEST(ReadyToPush, AHiddenMarkerTrialPushWaitsForAnActivePeer) {
+  Rig rig;
+  rig.params.unseen_box_trial_push = 1;
+  rig.robot.set_peer(2, Status::kActive, 0.0);
+  EXPECT_EQ(dock_with_a_hidden_marker(rig, rig.params.backoff_stuck_count),
+            "no Observer points again: align by trial");
+  rig.run_for(2.0);
+  EXPECT_FALSE(test::pushing(rig));
+  EXPECT_EQ(rig.controller->status(), Status::kInactive);
+}
+
 TEST(ReadyToPush, DockedOnTheGoalSideGoesAround) {
   // The rig's box lies along x at y = 300 with the goal above; the robot's top LED is on the
   // upper (goal) face, past marker B: it slid round the box's end and would push it backwards.

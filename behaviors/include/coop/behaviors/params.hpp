@@ -97,6 +97,11 @@ struct BehaviorParams {
   /// the robot is docked again (READY TO PUSH → ALIGN BOX), so the peer really has its turn;
   /// 0: from the yield itself, which the BACKOFF and re-dock after the push use up.
   int align_yield_docked = 0;
+  /// 1: docked, READY TO PUSH that has backed off for "no Observer points" `backoff_stuck_count`
+  /// times in a row (a marker stays hidden: the box lies end-on to the camera) makes one ALIGN
+  /// push by trial, as ALIGN does (SPEC §5: aligning is by trial and error), to turn the box
+  /// into a pose the Observer can see; the peer's turn and hold-off are kept. 0: back off again.
+  int unseen_box_trial_push = 0;
   /// What a robot does when the Observer's points go stale (the thesis's future work,
   /// docs/future-work.md): 0 stops and waits for them (the thesis); 1 carries on with its own
   /// eye and IR, keeping the last good Δ decision: it re-docks and pushes together with its peer
