@@ -76,4 +76,5 @@ behavior:
   backoff_look_m: 0.15          # no red there: reverse on until the box's end is in the lens (docs/behaviors.md)
   narrow_end_go_around: 1       # at the box's narrow end, go round to a long face (docs/behaviors.md)
   align_yield_docked: 1         # an ALIGN yield leaves the peer its turn once re-docked (docs/behaviors.md)
-  unseen_box_trial_push: 1     # a marker hidden on dockings in a row: one ALIGN push by trial (docs/behaviors.md)
+  unseen_box_trial_push: 1      # a marker hidden on dockings in a row: one ALIGN push by trial (docs/behaviors.md)
+  peer_ahead_backoff: 1         # docked with the peer between us and the box: back off (docs/behaviors.md)

@@ -83,6 +83,17 @@ bool docked_on_goal_side(const ObserverPoints& points, const PixelPoint& robot, 
          goal_off * robot_off > 0.0;
 }
 
+bool peer_ahead(const ObserverPoints& points, const PixelPoint& robot, const PixelPoint& peer) {
+  const double axis_px = distance_px(points.marker_a, points.marker_b);
+  if (!(axis_px > 0.0)) return false;
+  const double robot_off = off_axis_px(points, robot, axis_px);
+  const double peer_off = off_axis_px(points, peer, axis_px);
+  if (robot_off * peer_off <= 0.0) return false;
+  const double apart_px = distance_px(robot, peer);
+  return std::fabs(robot_off) - std::fabs(peer_off) > 0.5 * apart_px &&
+         apart_px < std::fabs(robot_off);
+}
+
 double along_box_fraction(const ObserverPoints& points, const PixelPoint& robot) {
   const double ax = points.marker_b.x_px - points.marker_a.x_px;
   const double ay = points.marker_b.y_px - points.marker_a.y_px;

@@ -166,6 +166,9 @@ Next ReadyToPush::tick(StateContext& c, double now_s) {
     return go_to(BehaviorState::kBackoff, "no Observer points");
   }
   c.unseen_box_streak = 0;
+  if (p.peer_ahead_backoff != 0 && docked_behind_peer(c)) {
+    return go_to(BehaviorState::kBackoff, "the peer ahead, not the box");
+  }
   // The thesis's wrong-side rule, once more now that the robot touches a face: one that slid
   // round the box's end onto the goal side would push the box away from the goal.
   if (s.self.valid && docked_on_goal_side(s.points, s.self, p.wrong_side_margin_px)) {
@@ -176,6 +179,16 @@ Next ReadyToPush::tick(StateContext& c, double now_s) {
     return go_to(BehaviorState::kCooperativePush, "delta <= threshold");
   }
   return go_to(BehaviorState::kAlignBox, "delta > threshold");
+}
+
+bool ReadyToPush::docked_behind_peer(const StateContext& c) const {
+  const Senses& s = c.senses();
+  if (!s.self.valid) return false;
+  for (const RobotPoint& r : s.points.robots) {
+    if (r.robot_id != c.robot_id() && r.point.valid && peer_ahead(s.points, s.self, r.point))
+      return true;
+  }
+  return false;
 }
 
 void AlignBox::enter(StateContext& c, double now_s, bool /*resuming*/) {

@@ -79,6 +79,7 @@ const BehaviorParamInfo kTable[] = {
     COOP_INT(align_yield_docked, 0, 1, "1: an ALIGN yield runs from the re-dock"),
     COOP_INT(unseen_box_trial_push, 0, 1,
              "1: no Observer points on several dockings in a row: one ALIGN push by trial"),
+    COOP_INT(peer_ahead_backoff, 0, 1, "1: docked with the peer between us and the box: back off"),
     COOP_INT(observer_fallback, 0, 1,
              "Observer lost: 0 stop and wait; 1 carry on with the eye, the IR and the last delta"),
     COOP_REAL(observer_fallback_max_s, 0.0, 86400.0,

@@ -68,6 +68,7 @@ class StateContext {
   StateContext(const BehaviorParams& params, int robot_id) : params_(params), robot_id_(robot_id) {}
 
   const BehaviorParams& params() const { return params_; }
+  int robot_id() const { return robot_id_; }
   const Senses& senses() const { return senses_; }
   Senses& senses_to_fill() { return senses_; }
 

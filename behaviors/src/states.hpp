@@ -66,6 +66,8 @@ class ReadyToPush : public State {
   Next tick(StateContext& c, double now_s) override;
 
  private:
+  bool docked_behind_peer(const StateContext& c) const;  ///< the Observer: the peer is ahead
+
   double deadline_s_ = 0.0;  ///< waiting for valid Observer points ends here
 };
 

@@ -60,6 +60,21 @@ TEST(BoxMath, DockedOnTheGoalSideWhereverAlongTheBox) {
   EXPECT_FALSE(docked_on_goal_side(q, PixelPoint{500, 330, true}, 10.0));
 }
 
+TEST(BoxMath, PeerAheadOnlyBetweenUsAndTheBox) {
+  // Box along x at y = 300: docked robots stand about 30 px below the axis.
+  const ObserverPoints p = mock::make_points(400, 300, 600, 300, 500, 100, 1, 0.0);
+  // Docked against the peer's back: the peer is 20 px nearer the axis, 20 px away.
+  EXPECT_TRUE(peer_ahead(p, PixelPoint{450, 350, true}, PixelPoint{452, 330, true}));
+  // Both docked on the same face, side by side or one a little askew: not ahead.
+  EXPECT_FALSE(peer_ahead(p, PixelPoint{450, 330, true}, PixelPoint{478, 330, true}));
+  EXPECT_FALSE(peer_ahead(p, PixelPoint{450, 334, true}, PixelPoint{478, 326, true}));
+  // Nearer the axis but off to the side by more than it is ahead: beside us, not ahead.
+  EXPECT_FALSE(peer_ahead(p, PixelPoint{450, 350, true}, PixelPoint{490, 330, true}));
+  // The peer on the other face, or farther from the box than we are.
+  EXPECT_FALSE(peer_ahead(p, PixelPoint{450, 330, true}, PixelPoint{452, 270, true}));
+  EXPECT_FALSE(peer_ahead(p, PixelPoint{452, 330, true}, PixelPoint{450, 350, true}));
+}
+
 TEST(BoxMath, Angles) {
   EXPECT_NEAR(image_angle_rad(PixelPoint{0, 0, true}, PixelPoint{0, 10, true}), kPi / 2, 1e-12);
   EXPECT_NEAR(wrap_angle_rad(3 * kPi / 2), -kPi / 2, 1e-12);

@@ -327,6 +327,32 @@ TEST(ReadyToPush, DockedBehindTheBoxPushes) {
   EXPECT_EQ(rig.state(), BehaviorState::kCooperativePush);
 }
 
+TEST(ReadyToPush, DockedAgainstThePeersBackBacksOff) {
+  // The IR reads a face square ahead, but the Observer has the peer (id 2) between us and the
+  // box: we are pressed against its back.
+  auto docked_behind = [](int peer_ahead_backoff) {
+    Rig rig;
+    rig.params.peer_ahead_backoff = peer_ahead_backoff;
+    test::set_docked(rig.robot);
+    rig.robot.observer().robots.push_back(RobotPoint{1, PixelPoint{450, 350, true}});
+    rig.robot.observer().robots.push_back(RobotPoint{2, PixelPoint{452, 330, true}});
+    rig.start(BehaviorState::kReadyToPush);
+    rig.tick();
+    return rig.last_transition().stimulus;
+  };
+  EXPECT_EQ(docked_behind(0), "delta <= threshold");  // the IR's word: push
+  EXPECT_EQ(docked_behind(1), "the peer ahead, not the box");
+  // The peer docked beside us on the same face: push.
+  Rig rig;
+  rig.params.peer_ahead_backoff = 1;
+  test::set_docked(rig.robot);
+  rig.robot.observer().robots.push_back(RobotPoint{1, PixelPoint{450, 330, true}});
+  rig.robot.observer().robots.push_back(RobotPoint{2, PixelPoint{478, 330, true}});
+  rig.start(BehaviorState::kReadyToPush);
+  rig.tick();
+  EXPECT_EQ(rig.state(), BehaviorState::kCooperativePush);
+}
+
 TEST(ReadyToPush, NotDockedRepositions) {
   Rig rig;
   rig.robot.set_front_ir(500, 700, 300);

@@ -60,9 +60,10 @@ TEST(TraceBytes, ReferencePlatformPixelModeTracesAreMainsBytes) {
   EXPECT_EQ(trace_hash("scenarios/exp_a.yaml", {{"behavior.narrow_end_go_around", "0"},
                                                 {"behavior.align_yield_docked", "0"}}),
             0xda6abcedc8774b91ull);
-  // The eighth round's unseen_box_trial_push needs several dockings without points: off, the
-  // bytes are the same.
-  EXPECT_EQ(trace_hash("scenarios/exp_c.yaml", {{"behavior.unseen_box_trial_push", "0"}}),
+  // The eighth round's switches (unseen_box_trial_push, peer_ahead_backoff) need several
+  // dockings without points, or a robot docked behind its peer: off, the bytes are the same.
+  EXPECT_EQ(trace_hash("scenarios/exp_c.yaml", {{"behavior.unseen_box_trial_push", "0"},
+                                                {"behavior.peer_ahead_backoff", "0"}}),
             0x4ab7678695716f67ull);
   EXPECT_EQ(trace_hash("scenarios/exp_c.yaml"), 0x4ab7678695716f67ull);  // cubes, arena 2
 }

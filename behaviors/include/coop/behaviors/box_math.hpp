@@ -46,6 +46,13 @@ bool robot_on_wrong_side(const ObserverPoints& points, const PixelPoint& robot, 
 /// the goal and `robot` valid.
 bool docked_on_goal_side(const ObserverPoints& points, const PixelPoint& robot, double margin_px);
 
+/// Is `peer` between `robot` and the box (SPEC §5: BACKOFF "to make sure it is not the peer
+/// ahead")? Both on the same side of the marker line, the peer nearer it by more than half their
+/// separation (the peer lies ahead of us toward the box), and nearer us than we are to the line
+/// (a robot docked at a face is 0.13 m off the line, two robots' centres at least 0.14 m apart:
+/// never for two robots docked on the box). Needs both markers valid and apart, and both points.
+bool peer_ahead(const ObserverPoints& points, const PixelPoint& robot, const PixelPoint& peer);
+
 /// Where `robot` projects onto the marker line, as a fraction of the marker separation: 0 at
 /// marker A, 1 at marker B (outside [0, 1] beyond them). Needs both markers valid and apart.
 double along_box_fraction(const ObserverPoints& points, const PixelPoint& robot);

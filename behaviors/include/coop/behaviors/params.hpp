@@ -102,6 +102,10 @@ struct BehaviorParams {
   /// push by trial, as ALIGN does (SPEC §5: aligning is by trial and error), to turn the box
   /// into a pose the Observer can see; the peer's turn and hold-off are kept. 0: back off again.
   int unseen_box_trial_push = 0;
+  /// 1: docked, READY TO PUSH backs off when the Observer puts the peer between the robot and
+  /// the box (SPEC §5: BACKOFF "to make sure it is not the peer ahead"; the IR took the peer's
+  /// back for the box's face). 0: the IR's word stands.
+  int peer_ahead_backoff = 0;
   /// What a robot does when the Observer's points go stale (the thesis's future work,
   /// docs/future-work.md): 0 stops and waits for them (the thesis); 1 carries on with its own
   /// eye and IR, keeping the last good Δ decision: it re-docks and pushes together with its peer
