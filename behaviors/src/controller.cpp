@@ -60,7 +60,6 @@ const char* to_string(Status status) {
 struct Controller::Impl {
   Impl(const BehaviorParams& p, int id, std::uint64_t seed, BehaviorState initial)
       : params(p),
-        blob_config(RedBlobConfig::from_params(p)),
         robot_id(id),
         context(params, id),
         search(seed),
@@ -79,7 +78,6 @@ struct Controller::Impl {
   states::State& logic(BehaviorState s);
 
   const BehaviorParams params;  // before `context`, which refers to it
-  const RedBlobConfig blob_config;
   const int robot_id;
   states::StateContext context;
 
@@ -100,7 +98,6 @@ struct Controller::Impl {
   bool ticked = false;
   double last_tick_s = 0.0;
 
-  std::uint32_t blob_seq = 0;
   std::vector<int> stale_peers;  ///< ids whose flag is stale now
   int peer_flags_expired = 0;
   double observer_lost_s = -1.0;  ///< first tick without fresh Observer points (−1: fresh)
@@ -206,17 +203,7 @@ void Controller::Impl::sense(double now_s, Robot& robot) {
 
   if (robot.ir) s.ir = robot.ir->read();
 
-  if (robot.camera) {
-    const ImageRgb& frame = robot.camera->latest();
-    // One scan per new frame: the control rate may exceed the eye's frame rate.
-    if (frame.seq != blob_seq || frame.seq == 0) {
-      s.blob = detect_red_blob(frame, blob_config);
-      blob_seq = frame.seq;
-    }
-  } else {
-    s.blob = RedBlob{};
-    s.blob.dark = true;
-  }
+  context.look_through(robot.camera);
 
   s.peers.clear();
   if (robot.peers) {
@@ -319,6 +306,23 @@ double StateContext::spin(double ccw_rad) {
   const double v = ccw_rad >= 0.0 ? params_.turn_speed_mps : -params_.turn_speed_mps;
   drive(-v, v);
   return duration;
+}
+
+const RedBlob& StateContext::blob() {
+  if (eye_read_) return senses_.blob;
+  eye_read_ = true;
+  if (camera_ == nullptr) {
+    senses_.blob = RedBlob{};
+    senses_.blob.dark = true;
+    return senses_.blob;
+  }
+  const ImageRgb& frame = camera_->latest();
+  // One scan per new frame: the control rate may exceed the eye's frame rate.
+  if (frame.seq != blob_seq_ || frame.seq == 0) {
+    senses_.blob = detect_red_blob(frame, blob_config_);
+    blob_seq_ = frame.seq;
+  }
+  return senses_.blob;
 }
 
 int StateContext::ir_front() const {

@@ -88,7 +88,7 @@ void Search::end_leg(StateContext& c, double now_s) {
 
 Next Search::tick(StateContext& c, double now_s) {
   const BehaviorParams& p = c.params();
-  const RedBlob& blob = c.senses().blob;
+  const RedBlob& blob = c.blob();
   if (blob.seen) return red_seen(c);
   if (blob.dark && c.ir_front() > p.max_ir_threshold) {
     // Pressed against something, the eye sees nothing: back off to see again.
@@ -138,8 +138,7 @@ Next GoAround::tick(StateContext& c, double now_s) {
       return stay();
     case Step::kTurnIn:
       if (now_s < step_deadline_s_) return stay();
-      if (c.senses().blob.seen)
-        return go_to(BehaviorState::kApproach, "far side reached, red seen");
+      if (c.blob().seen) return go_to(BehaviorState::kApproach, "far side reached, red seen");
       return go_to(BehaviorState::kSearch, "far side reached, no red");
     case Step::kFollow:
       return follow(c, target, now_s);
@@ -150,7 +149,7 @@ Next GoAround::tick(StateContext& c, double now_s) {
 Next GoAround::close_in(StateContext& c, double target, double now_s) {
   // Close in on the box, steering at the red.
   const BehaviorParams& p = c.params();
-  const RedBlob& blob = c.senses().blob;
+  const RedBlob& blob = c.blob();
   if (c.ir_front_max() >= target) {
     spin(c, 0.5 * kPi, now_s);  // put the box on our right
     contact_s_ = now_s;

@@ -87,7 +87,7 @@ void Approach::enter(StateContext& c, double now_s, bool /*resuming*/) {
 
 Next Approach::tick(StateContext& c, double now_s) {
   const BehaviorParams& p = c.params();
-  const RedBlob& blob = c.senses().blob;
+  const RedBlob& blob = c.blob();
   if (c.ir_front_max() >= p.min_ir_threshold) {
     return go_to(BehaviorState::kReposition, "IR front >= I_min");
   }
@@ -427,7 +427,7 @@ Next Backoff::tick(StateContext& c, double now_s) {
     c.backoff_streak = 0;
     return go_to(BehaviorState::kJerk, "stuck: backoffs in a row");
   }
-  if (c.senses().blob.seen) {
+  if (c.blob().seen) {
     c.drive(0.0, 0.0);
     return red_seen(c);
   }

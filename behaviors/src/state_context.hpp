@@ -23,7 +23,7 @@ struct Senses {
   BoxMeasure measure;  ///< the last valid one
   PixelPoint self;     ///< our top marker in the Observer image
   IrReadings ir;
-  RedBlob blob;
+  RedBlob blob;  ///< the last frame's blob StateContext::blob() scanned (read it through that)
   std::vector<PeerStatus> peers;  ///< the others' flags, stale ones taken as INACTIVE
   /// The Observer is lost and the robot carries on with its own eye and IR (observer_fallback):
   /// no point above is valid; StateContext::decided holds the last Δ decision.
@@ -65,11 +65,21 @@ inline Next go_to(BehaviorState state, const char* stimulus, bool resuming = fal
 /// The shared part of the controller that states read and write.
 class StateContext {
  public:
-  StateContext(const BehaviorParams& params, int robot_id) : params_(params), robot_id_(robot_id) {}
+  StateContext(const BehaviorParams& params, int robot_id)
+      : params_(params), robot_id_(robot_id), blob_config_(RedBlobConfig::from_params(params)) {}
 
   const BehaviorParams& params() const { return params_; }
   const Senses& senses() const { return senses_; }
   Senses& senses_to_fill() { return senses_; }
+
+  /// A new tick looks through `camera` (none: the eye reads dark). The frame is not taken yet.
+  void look_through(Camera* camera) {
+    camera_ = camera;
+    eye_read_ = false;
+  }
+  /// The eye's red blob this tick: the camera's latest frame is read (and scanned if new) when a
+  /// state first asks, so a tick whose state does not look costs no frame.
+  const RedBlob& blob();
 
   void drive(double left_mps, double right_mps) {
     left_mps_ = left_mps;
@@ -129,6 +139,10 @@ class StateContext {
   const BehaviorParams& params_;
   int robot_id_;
   Senses senses_;
+  const RedBlobConfig blob_config_;
+  Camera* camera_ = nullptr;
+  bool eye_read_ = false;       ///< blob() has read the camera this tick
+  std::uint32_t blob_seq_ = 0;  ///< the frame senses_.blob was scanned from
   double left_mps_ = 0.0;
   double right_mps_ = 0.0;
   Status status_ = Status::kInactive;

@@ -49,7 +49,7 @@ double thread_cpu_s() {
 struct ChildResult {
   double wall_s = 0, cpu_s = 0, sim_s = 0, peak_mib = 0;
   double render_s = 0, detect_s = 0, eye_s = 0, control_s = 0, physics_s = 0;
-  double obs_frames = 0, eye_frames = 0, steps = 0, success = 0, obs_hz = 0;
+  double obs_frames = 0, eye_frames = 0, eye_drawn = 0, steps = 0, success = 0, obs_hz = 0;
   int ok = 0;
 };
 
@@ -81,6 +81,7 @@ ChildResult run_in_child(const std::vector<coop::sim::Override>& overrides, int 
       r.physics_s = out.times.physics_s;
       r.obs_frames = out.record.observer_frames;
       r.eye_frames = out.eye_frames;
+      r.eye_drawn = out.eye_frames_drawn;
       r.steps = static_cast<double>(out.physics_steps);
       r.success = out.record.outcome == coop::trial::Outcome::kSuccess ? 1 : 0;
       r.obs_hz = sc.experiment.observer.rate_hz;
@@ -169,7 +170,8 @@ void BM_ExpATrial(benchmark::State& state) {
   state.counters["eye_frames"] = r.eye_frames;
   state.counters["ms_render_per_frame"] = 1000.0 * r.render_s / std::max(1.0, r.obs_frames);
   state.counters["ms_detect_per_frame"] = 1000.0 * r.detect_s / std::max(1.0, r.obs_frames);
-  state.counters["ms_eye_per_frame"] = 1000.0 * r.eye_s / std::max(1.0, r.eye_frames);
+  state.counters["eye_frames_drawn"] = r.eye_drawn;  // the rest no controller state read
+  state.counters["ms_eye_per_frame"] = 1000.0 * r.eye_s / std::max(1.0, r.eye_drawn);
   state.counters["us_per_step_cpu"] = 1e6 * r.cpu_s / std::max(1.0, r.steps);
   const double parts = r.render_s + r.detect_s + r.eye_s + r.control_s + r.physics_s;
   state.counters["share_observer"] = (r.render_s + r.detect_s) / std::max(1e-9, parts);

@@ -60,7 +60,8 @@ TEST(SimCamera, RendersAtTheEyeRateAndCachesBetween) {
     world.step();
   }
   EXPECT_EQ(renders, 10);
-  EXPECT_EQ(cam.frames_rendered(), 10u);
+  EXPECT_EQ(cam.frames_taken(), 10u);
+  EXPECT_EQ(cam.frames_drawn(), 10u);
 }
 
 TEST(StatusBoard, EveryRobotSeesEveryOtherRobot) {

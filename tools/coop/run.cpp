@@ -126,11 +126,12 @@ int cmd_run(const RunOptions& o) {
   std::printf("\n");
   const trial::LoopTimes& t = out.times;
   std::printf(
-      "  host time: Observer render %.2f s, detect %.2f s, eyes %.2f s (%d frames), control %.2f "
+      "  host time: Observer render %.2f s, detect %.2f s, eyes %.2f s (%d of %d frames drawn), "
+      "control %.2f "
       "s, "
       "physics %.2f s (%llu steps)\n",
-      t.overhead_render_s, t.detect_s, t.eye_render_s, out.eye_frames, t.control_s, t.physics_s,
-      static_cast<unsigned long long>(out.physics_steps));
+      t.overhead_render_s, t.detect_s, t.eye_render_s, out.eye_frames_drawn, out.eye_frames,
+      t.control_s, t.physics_s, static_cast<unsigned long long>(out.physics_steps));
   for (const std::string& f : files) std::printf("  wrote %s\n", f.c_str());
   for (const std::string& f : out.media_files) std::printf("  wrote %s\n", f.c_str());
   return rc;

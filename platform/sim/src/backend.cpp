@@ -31,15 +31,25 @@ SimCamera::SimCamera(sim::World& world, int robot_index, double rate_hz, EyeRend
   period_s_ = 1.0 / rate_hz;
 }
 
-const ImageRgb& SimCamera::latest() {
+void SimCamera::take_due_frame() {
   const double now = world_.time_s();
   // A small tolerance keeps frames aligned with ticks despite rounding of the step sum.
-  if (frame_.seq == 0 || now + 1e-9 >= next_due_s_) {
-    if (render_) render_(world_.snapshot(), robot_, frame_);
-    frame_.stamp_s = now;
-    ++frame_.seq;
-    // Next frame due one period after this one's due time (steady rate, no drift).
-    while (next_due_s_ <= now + 1e-9) next_due_s_ += period_s_;
+  if (taken_ != 0 && now + 1e-9 < next_due_s_) return;
+  due_ = world_.snapshot();
+  due_drawn_ = false;
+  ++taken_;
+  // Next frame due one period after this one's due time (steady rate, no drift).
+  while (next_due_s_ <= now + 1e-9) next_due_s_ += period_s_;
+}
+
+const ImageRgb& SimCamera::latest() {
+  take_due_frame();
+  if (!due_drawn_) {
+    if (render_) render_(due_, robot_, frame_);
+    frame_.stamp_s = due_.time_s;
+    frame_.seq = taken_;
+    due_drawn_ = true;
+    ++drawn_;
   }
   return frame_;
 }

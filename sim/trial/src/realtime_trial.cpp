@@ -441,6 +441,7 @@ class RealtimeTrial {
         out_.trial.transitions.push_back(RobotTransition{r.robot_id, t});
       out_.realtime.robots.push_back(r);
       out_.trial.eye_frames += static_cast<int>(r.library.frames);
+      out_.trial.eye_frames_drawn += static_cast<int>(r.library.frames);  // served on request
     }
     behaviour_stats(out_.trial.record, per_robot, end_s_);
   }

@@ -109,8 +109,11 @@ struct Trial::Impl {
     const double eyes_before = out.times.eye_render_s;
     {
       ScopedTimer timer(out.times.control_s);
-      for (std::size_t i = 0; i < controllers.size(); ++i)
+      for (std::size_t i = 0; i < controllers.size(); ++i) {
+        // The eye's frame of this instant, drawn only if the controller's state looks.
+        robots[i]->camera().take_due_frame();
         controllers[i].tick(now, robots[i]->robot());
+      }
     }
     out.times.control_s -= out.times.eye_render_s - eyes_before;  // eyes are timed apart
   }
@@ -177,7 +180,8 @@ struct Trial::Impl {
         rec.transitions_into[static_cast<std::size_t>(t.to)]++;
         rec.transitions_total++;
       }
-      out.eye_frames += static_cast<int>(robots[i]->camera().frames_rendered());
+      out.eye_frames += static_cast<int>(robots[i]->camera().frames_taken());
+      out.eye_frames_drawn += static_cast<int>(robots[i]->camera().frames_drawn());
       rec.pushes += controllers[i].pushes();
     }
     rec.pushes_counted = sc.behavior.push_vote_k > 0;

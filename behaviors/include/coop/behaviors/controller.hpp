@@ -62,7 +62,7 @@ class Controller {
   const BoxMeasure& last_measure() const;
   /// The push duration T of the last COOPERATIVE PUSH, seconds (0 before the first).
   double last_push_duration_s() const;
-  /// The eye's last red-blob result.
+  /// The eye's red blob a state last read (a tick whose state does not look reads no frame).
   const RedBlob& last_blob() const;
   /// BACKOFFs in a row since the robot last docked (READY TO PUSH).
   int backoff_streak() const;

@@ -53,16 +53,22 @@ class SimTopLed final : public TopLed {
 /// Renders one robot's eye frame from a world snapshot into `out` (width, height, rgb).
 using EyeRenderFn = std::function<void(const sim::WorldSnapshot&, int robot_index, ImageRgb& out)>;
 
-/// Camera: a new frame is rendered when one is due (eye.rate_hz, like the real 16 fps sensor
-/// that delivers the latest frame), otherwise the cached one is returned. Rendering lazily at
-/// read time costs nothing for robots that do not look, and is the same frame an eager
-/// renderer would have produced at that tick.
+/// Camera: a new frame is taken when one is due (eye.rate_hz, like the real 16 fps sensor that
+/// delivers the latest frame), otherwise the last one is returned. A frame is drawn only when
+/// latest() is called: robots that do not look cost nothing. take_due_frame(), called at every
+/// control tick just before the robot's controller runs, keeps the world's state of the instant
+/// a frame falls due, so a frame read ticks later is the one an eager camera would have drawn
+/// at that instant. Without it, latest() takes the due frame itself at the call.
 class SimCamera final : public Camera {
  public:
   SimCamera(sim::World& world, int robot_index, double rate_hz, EyeRenderFn render);
+  /// Takes the frame due now, if one is (the world's snapshot, not yet drawn).
+  void take_due_frame();
   const ImageRgb& latest() override;
-  /// Frames rendered so far.
-  std::uint32_t frames_rendered() const { return frame_.seq; }
+  /// Frames taken so far (each one an eager camera would have drawn).
+  std::uint32_t frames_taken() const { return taken_; }
+  /// Frames drawn so far (read by latest()).
+  std::uint32_t frames_drawn() const { return drawn_; }
 
  private:
   sim::World& world_;
@@ -71,6 +77,10 @@ class SimCamera final : public Camera {
   EyeRenderFn render_;
   ImageRgb frame_;
   double next_due_s_ = 0.0;
+  sim::WorldSnapshot due_;  ///< the world when the last frame was taken
+  bool due_drawn_ = true;   ///< frame_ holds the last frame taken
+  std::uint32_t taken_ = 0;
+  std::uint32_t drawn_ = 0;
 };
 
 /// The in-process status board for any number of robots: each publishes its flag, each reads

@@ -64,7 +64,8 @@ struct TrialOutput {
   std::vector<std::string> media_files;  ///< what was written
   std::uint64_t trajectory_hash = 0;     ///< hash of the world state at every Observer frame
   std::uint64_t physics_steps = 0;
-  int eye_frames = 0;  ///< eye frames rendered, all robots
+  int eye_frames = 0;        ///< eye frames due, all robots (each one a controller could read)
+  int eye_frames_drawn = 0;  ///< of those, the frames drawn: the ones a controller read
   LoopTimes times;
 };
 
