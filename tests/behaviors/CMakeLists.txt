@@ -1,7 +1,7 @@
 coop_add_test(behaviors_tests
   SOURCES red_blob_test.cpp box_math_test.cpp params_test.cpp controller_docking_test.cpp
           controller_push_test.cpp controller_search_test.cpp controller_vote_test.cpp
-          controller_fallback_test.cpp
+          controller_fallback_test.cpp controller_eye_test.cpp
   LIBS coop::behaviors coop::platform_mock)
 coop_robot_side(behaviors_tests)
 

@@ -64,6 +64,48 @@ TEST(SimCamera, RendersAtTheEyeRateAndCachesBetween) {
   EXPECT_EQ(cam.frames_drawn(), 10u);
 }
 
+// Every byte of a frame from the world's state: robot poses and the box's, and the time.
+void draw_state(const sim::WorldSnapshot& snap, int robot, ImageRgb& out) {
+  const double v[] = {snap.time_s,
+                      snap.robots.at(static_cast<std::size_t>(robot)).pose.x,
+                      snap.robots.at(static_cast<std::size_t>(robot)).pose.y,
+                      snap.robots.at(static_cast<std::size_t>(robot)).pose.theta,
+                      snap.box.pose.x,
+                      snap.box.pose.theta};
+  out.width_px = static_cast<int>(sizeof v);
+  out.height_px = 1;
+  out.rgb.assign(reinterpret_cast<const std::uint8_t*>(v),
+                 reinterpret_cast<const std::uint8_t*>(v) + sizeof v);
+}
+
+// A camera whose due frames are taken each tick but read now and then delivers, at each read,
+// the frame an eager camera (read every tick) holds: the same bytes, stamp and seq.
+TEST(SimCamera, AFrameReadLateIsTheOneDrawnWhenItFellDue) {
+  sim::Scenario sc = quiet_scenario();
+  sim::World world(sc, 1);
+  SimWheels wheels(world, 0);
+  SimCamera eager(world, 0, 16.0, draw_state);
+  SimCamera lazy(world, 0, 16.0, draw_state);
+  int reads = 0;
+  for (int k = 0; k < 600; ++k) {  // 6 s at 100 Hz, ticking every step
+    wheels.set_speeds(0.05 + 0.002 * (k % 37), 0.08 - 0.003 * (k % 23));
+    const ImageRgb& e = eager.latest();
+    lazy.take_due_frame();
+    if (k % 13 == 0 || k % 17 == 5) {  // irregular reads, up to two frames apart
+      const ImageRgb& l = lazy.latest();
+      ++reads;
+      ASSERT_EQ(l.rgb, e.rgb) << "tick " << k;
+      ASSERT_EQ(l.stamp_s, e.stamp_s) << "tick " << k;
+      ASSERT_EQ(l.seq, e.seq) << "tick " << k;
+    }
+    world.step();
+  }
+  EXPECT_GT(reads, 40);
+  EXPECT_EQ(lazy.frames_taken(), eager.frames_taken());
+  EXPECT_EQ(eager.frames_drawn(), eager.frames_taken());
+  EXPECT_LT(lazy.frames_drawn(), eager.frames_drawn());
+}
+
 TEST(StatusBoard, EveryRobotSeesEveryOtherRobot) {
   const sim::Scenario sc = quiet_scenario();
   sim::World world(sc, 1);

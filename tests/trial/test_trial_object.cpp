@@ -93,6 +93,35 @@ TEST(TrialObject, SteppedHalfwayThenFinishedGivesTheUninterruptedTrial) {
   EXPECT_THROW(trial.finish(), std::logic_error);
 }
 
+// An eye frame is drawn only when a controller state reads it (pressed against the box, pushing,
+// nobody looks): the trial must be the one where every due frame was drawn (A: pushes and
+// backoffs; D: approaches too; E: one robot approaching and going around the box).
+TEST(TrialObject, EyeFramesDrawnOnReadGiveTheEagerTrial) {
+  for (const char* file :
+       {"scenarios/exp_a.yaml", "scenarios/exp_d.yaml", "scenarios/exp_e.yaml"}) {
+    SCOPED_TRACE(file);
+    const sim::Scenario sc = sim::load_scenario(file, {{"experiment.time_limit_s", "40"}});
+    TrialOptions eager_opt = trial_one();
+    eager_opt.eager_eyes = true;
+    const TrialOutput eager = run_trial(sc, eager_opt, trial_render_context());
+    const TrialOutput lazy = run_trial(sc, trial_one(), trial_render_context());
+    EXPECT_EQ(record_json(lazy.record), record_json(eager.record));
+    EXPECT_EQ(lazy.trajectory_hash, eager.trajectory_hash);
+    ASSERT_EQ(lazy.transitions.size(), eager.transitions.size());
+    for (std::size_t k = 0; k < lazy.transitions.size(); ++k) {
+      EXPECT_EQ(lazy.transitions[k].transition.time_s, eager.transitions[k].transition.time_s);
+      EXPECT_EQ(lazy.transitions[k].transition.to, eager.transitions[k].transition.to);
+    }
+    const test_support::TempDir dir;
+    EXPECT_EQ(trace_bytes(lazy.trace, dir, "lazy.csv"), trace_bytes(eager.trace, dir, "eager.csv"));
+    // The same frames fell due; the lazy trial drew fewer of them, the eager one all.
+    EXPECT_EQ(lazy.eye_frames, eager.eye_frames);
+    EXPECT_EQ(eager.eye_frames_drawn, eager.eye_frames);
+    EXPECT_GT(lazy.eye_frames_drawn, 0);
+    EXPECT_LT(lazy.eye_frames_drawn, eager.eye_frames);
+  }
+}
+
 TEST(TrialObject, FinishedEarlyIsATimeoutAtThatInstant) {
   const sim::Scenario sc = short_a({{"observer.mode", "projected"}, {"eye.mode", "projected"}});
   Trial trial(sc, trial_one(), trial_render_context());

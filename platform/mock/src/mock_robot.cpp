@@ -139,6 +139,7 @@ IrReadings MockRobot::IrImpl::read() {
 }
 
 const ImageRgb& MockRobot::CameraImpl::latest() {
+  ++owner->camera_reads_;
   return owner->frame_;
 }
 

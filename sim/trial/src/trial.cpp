@@ -111,7 +111,11 @@ struct Trial::Impl {
       ScopedTimer timer(out.times.control_s);
       for (std::size_t i = 0; i < controllers.size(); ++i) {
         // The eye's frame of this instant, drawn only if the controller's state looks.
-        robots[i]->camera().take_due_frame();
+        platform_sim::SimCamera& eye = robots[i]->camera();
+        if (options.eager_eyes)
+          eye.latest();
+        else
+          eye.take_due_frame();
         controllers[i].tick(now, robots[i]->robot());
       }
     }

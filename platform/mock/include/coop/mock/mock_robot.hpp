@@ -72,6 +72,8 @@ class MockRobot {
   Status last_status() const;                     ///< last published (INACTIVE before the first)
   int last_votes() const { return last_votes_; }  ///< the vote last published (0 before)
   Rgb8 led() const { return led_; }
+  /// Camera::latest() calls so far.
+  int camera_reads() const { return camera_reads_; }
 
  private:
   struct WheelsImpl : Wheels {
@@ -112,6 +114,7 @@ class MockRobot {
   std::vector<WheelCommand> wheel_log_;
   std::vector<Status> published_;
   int last_votes_ = 0;
+  int camera_reads_ = 0;
   Rgb8 led_;
   WheelsImpl wheels_impl_;
   IrImpl ir_impl_;

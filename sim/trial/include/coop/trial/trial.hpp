@@ -42,6 +42,9 @@ struct TrialOptions {
   bool timelapse = false;
   bool overlay = false;
   double timelapse_interval_s = 10.0;  ///< simulated seconds between time-lapse frames
+  /// Draw every eye frame when it falls due, read or not (the eager reference the default, lazy
+  /// camera must equal byte for byte; for tests).
+  bool eager_eyes = false;
   /// Called now and then with the simulated time (for progress); may be empty.
   std::function<void(double sim_time_s)> progress;
 };
