@@ -42,6 +42,9 @@ struct TrialOptions {
   bool timelapse = false;
   bool overlay = false;
   double timelapse_interval_s = 10.0;  ///< simulated seconds between time-lapse frames
+  /// Draw every eye frame when it falls due, read or not (the eager reference the default, lazy
+  /// camera must equal byte for byte; for tests).
+  bool eager_eyes = false;
   /// Called now and then with the simulated time (for progress); may be empty.
   std::function<void(double sim_time_s)> progress;
 };
@@ -64,7 +67,8 @@ struct TrialOutput {
   std::vector<std::string> media_files;  ///< what was written
   std::uint64_t trajectory_hash = 0;     ///< hash of the world state at every Observer frame
   std::uint64_t physics_steps = 0;
-  int eye_frames = 0;  ///< eye frames rendered, all robots
+  int eye_frames = 0;        ///< eye frames due, all robots (each one a controller could read)
+  int eye_frames_drawn = 0;  ///< of those, the frames drawn: the ones a controller read
   LoopTimes times;
 };
 
