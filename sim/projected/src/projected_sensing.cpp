@@ -228,19 +228,36 @@ observer::Detections ProjectedObserver::detect(const WorldSnapshot& snap, std::u
   d.stamp_s = stamp_s;
   std::vector<observer::Blob> red;
   measure(snap, d, red);
-  // The pixel pipeline's error on noisy, resampled frames, drawn in a fixed order.
-  const double sd = scenario_.experiment.observer.projected_noise_px;
-  std::normal_distribution<double> noise(0.0, sd > 0 ? sd : 1.0);
-  auto jitter = [&](observer::Blob& b) {
-    const double dx = noise(rng_);
-    const double dy = noise(rng_);
-    if (b.valid && sd > 0) b.centroid_px += cv::Point2d(dx, dy);
-  };
-  for (observer::Blob& b : red) jitter(b);
   labels_.label(red, d.marker_a, d.marker_b);
-  jitter(d.goal);
-  for (auto& r : d.robots) jitter(r.second);
+  // The pixel pipeline's error on noisy, resampled frames, point by point, drawn in a fixed
+  // order: markers A and B, the goal, the robots.
+  const std::size_t points = 3 + d.robots.size();
+  if (errors_.size() < points) errors_.resize(points);
+  add_error(d.marker_a, errors_[0]);
+  add_error(d.marker_b, errors_[1]);
+  add_error(d.goal, errors_[2]);
+  for (std::size_t i = 0; i < d.robots.size(); ++i) add_error(d.robots[i].second, errors_[3 + i]);
   return d;
+}
+
+void ProjectedObserver::add_error(observer::Blob& b, PointError& e) {
+  const ObserverRunConfig& run = scenario_.experiment.observer;
+  std::normal_distribution<double> unit(0.0, 1.0);
+  const cv::Point2d grid_draw(unit(rng_), unit(rng_)), frame_draw(unit(rng_), unit(rng_));
+  if (!b.valid) {
+    e.valid = false;
+    return;
+  }
+  // The part set by where the blob's edges fall on the pixel grid: the same while the point
+  // stays, drawn afresh as it moves by more than about projected_noise_corr_px.
+  const double moved = e.valid ? cv::norm(b.centroid_px - e.at) : HUGE_VAL;
+  const double keep =
+      run.projected_noise_corr_px > 0 ? std::exp(-moved / run.projected_noise_corr_px) : 0.0;
+  e.grid = keep * e.grid + std::sqrt(1.0 - keep * keep) * run.projected_noise_px * grid_draw;
+  e.at = b.centroid_px;
+  e.valid = true;
+  // The sensor noise's part, fresh every frame.
+  b.centroid_px += e.grid + run.projected_noise_frame_px * frame_draw;
 }
 
 observer::Detections ProjectedObserver::detect_exact(const WorldSnapshot& snap) {

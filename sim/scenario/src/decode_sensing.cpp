@@ -142,6 +142,8 @@ void read_observer(MapReader& top, observer::ObserverConfig& obs, ObserverRunCon
   r.boolean("use_network", run.use_network);
   read_mode(r, run.mode);
   r.number("projected_noise_px", run.projected_noise_px);
+  r.number("projected_noise_corr_px", run.projected_noise_corr_px);
+  r.number("projected_noise_frame_px", run.projected_noise_frame_px);
   r.finish();
 }
 

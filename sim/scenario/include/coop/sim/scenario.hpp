@@ -176,9 +176,15 @@ struct ObserverRunConfig {
   /// Use the UDP link instead of the in-process board (exercises the robots' network path).
   bool use_network = false;
   SensingMode mode = SensingMode::kPixels;
-  /// Projected mode: SD of the Gaussian error added to each published point, pixels (the pixel
-  /// pipeline's centroid error on noisy, lens-resampled frames; docs/cameras.md).
-  double projected_noise_px = 0.3;
+  /// Projected mode: each published point's error, as the pixel pipeline's centroid error on
+  /// noisy, lens-resampled frames was measured (docs/experiments.md, "The projected error
+  /// model"). SD of the part set by where the blob's edges fall on the pixel grid, pixels per
+  /// axis: it stays while the point stays, and is drawn afresh as the point moves by more than
+  /// about projected_noise_corr_px.
+  double projected_noise_px = 0.16;
+  double projected_noise_corr_px = 30.0;
+  /// SD of the part drawn afresh every frame (the sensor noise), pixels per axis.
+  double projected_noise_frame_px = 0.02;
 };
 
 enum class StopKind { kBoxTouchesGoal, kCentroidWithinPx, kRobotDocked };
@@ -234,7 +240,7 @@ struct ExperimentConfig {
   StopCondition stop;
   Randomisation randomise;
   double metrics_sample_s = 1.0;  ///< sampling interval of the metrics' box path
-  ObserverRunConfig observer;     ///< YAML: observer.rate_hz, use_network, mode, projected_noise_px
+  ObserverRunConfig observer;     ///< YAML: observer.rate_hz, use_network, mode, projected_noise_*
   ObserverOutage observer_outage;
 };
 

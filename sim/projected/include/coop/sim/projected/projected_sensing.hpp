@@ -25,8 +25,10 @@ namespace coop::sim::projected {
 /// hide; then the pixel Observer's rules: a blob under min_blob_area_px is not seen, two markers
 /// whose boxes are as near as the detector's merge gap are one blob, split in two with
 /// split_blob when it is as large as the size map says two markers are, and the labels kept
-/// on their ends by observer::MarkerLabels. A Gaussian error of observer.projected_noise_px
-/// stands in for the sensor noise.
+/// on their ends by observer::MarkerLabels. Each point then gets the pixel detector's error as
+/// measured on rendered frames (docs/experiments.md, "The projected error model"): a part that
+/// stays while the point stays (observer.projected_noise_px, renewed over
+/// projected_noise_corr_px of movement) and a per-frame part (projected_noise_frame_px).
 class ProjectedObserver {
  public:
   /// `sizes` builds the marker size map; called once, the first time two markers merge (it
@@ -40,8 +42,15 @@ class ProjectedObserver {
   observer::Detections detect_exact(const WorldSnapshot& snapshot);
 
  private:
+  /// One point's error between frames: where it was and the part that stays with it.
+  struct PointError {
+    bool valid = false;
+    cv::Point2d at;
+    cv::Point2d grid;
+  };
   void measure(const WorldSnapshot& snapshot, observer::Detections& d,
                std::vector<observer::Blob>& red);
+  void add_error(observer::Blob& b, PointError& e);
 
   const Scenario& scenario_;
   render::CameraModel camera_;
@@ -51,6 +60,7 @@ class ProjectedObserver {
   observer::DetectorOptions options_;
   observer::MarkerLabels labels_;
   std::mt19937_64 rng_;
+  std::vector<PointError> errors_;  ///< markers A and B, the goal, the robots
 };
 
 /// The robot eye's red-blob reading without pixels: the markers' visible faces projected
