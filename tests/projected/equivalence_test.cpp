@@ -73,11 +73,6 @@ std::vector<WorldSnapshot> snapshots(const Scenario& sc) {
   out.push_back(start);
   Scenario fast = sc;
   fast.experiment.observer.mode = fast.eye.mode = SensingMode::kProjected;
-  // The poses are a sample for the sensing comparison, not a test of the behaviours: keep the
-  // trial that chose them before BACKOFF looked on for red (calibration.md, fifth round). Its
-  // new poses put two robot LEDs behind C's box at 31 px rendered, under min_blob_area_px
-  // projected: an area-threshold edge, reported there.
-  fast.behavior.backoff_look_m = 0.0;
   trial::TrialOptions opt;
   const trial::TrialOutput run =
       trial::run_trial(fast, opt, coop::test_support::trial_render_context());
@@ -105,6 +100,8 @@ struct Tally {
   int frames = 0, agree = 0;   // Observer frames; with the same points seen
   std::vector<double> eye_err_px;
   int eye_frames = 0, eye_agree = 0;
+  std::vector<double> led_area_px,
+      led_area_diff_px;  // robot LEDs seen by both: pixels, − projected
 };
 
 PixelPoint point(const observer::Blob& b) {
@@ -144,8 +141,17 @@ void compare_observer(const observer::Detections& px, const observer::Detections
   if (g.valid && h.valid) t.err_px.push_back(dist(g, h));
   for (std::size_t i = 0; i < px.robots.size() && i < pr.robots.size(); ++i) {
     const PixelPoint r = point(px.robots[i].second), s = point(pr.robots[i].second);
-    if (r.valid != s.valid) same = false;
-    if (r.valid && s.valid) t.err_px.push_back(dist(r, s));
+    if (r.valid != s.valid) {
+      same = false;
+      std::printf("  robot %d LED seen %d/%d (pixels/projected), area %.1f/%.1f px²\n",
+                  px.robots[i].first, r.valid, s.valid, px.robots[i].second.area_px,
+                  pr.robots[i].second.area_px);
+    }
+    if (r.valid && s.valid) {
+      t.err_px.push_back(dist(r, s));
+      t.led_area_px.push_back(px.robots[i].second.area_px);
+      t.led_area_diff_px.push_back(px.robots[i].second.area_px - pr.robots[i].second.area_px);
+    }
   }
   if (same) {
     ++t.agree;
@@ -210,6 +216,9 @@ void add(Tally& all, const Tally& t) {
   all.eye_err_px.insert(all.eye_err_px.end(), t.eye_err_px.begin(), t.eye_err_px.end());
   all.eye_frames += t.eye_frames;
   all.eye_agree += t.eye_agree;
+  all.led_area_px.insert(all.led_area_px.end(), t.led_area_px.begin(), t.led_area_px.end());
+  all.led_area_diff_px.insert(all.led_area_diff_px.end(), t.led_area_diff_px.begin(),
+                              t.led_area_diff_px.end());
 }
 
 TEST(ProjectedEquivalence, PointsAndValidityMatchThePixelPipeline) {
@@ -222,6 +231,24 @@ TEST(ProjectedEquivalence, PointsAndValidityMatchThePixelPipeline) {
     add(all[0], run_scenario(f, EyeLens::kPinhole));
     add(all[1], run_scenario(f, EyeLens::kEquisolid));
   }
+  // The robot-LED area rule (min_blob_area_px) near its threshold: pixel area − projected.
+  std::vector<double> small, per_perimeter;
+  for (std::size_t i = 0; i < all[0].led_area_px.size(); ++i)
+    per_perimeter.push_back(all[0].led_area_diff_px[i] /
+                            (2 * std::sqrt(coop::kPi * all[0].led_area_px[i])));
+  std::printf(
+      "robot LED area: median %.1f px²; (pixels − projected) / disc perimeter: median %.3f px, p10 "
+      "%.3f, p90 %.3f\n",
+      percentile(all[0].led_area_px, 0.5), percentile(per_perimeter, 0.5),
+      percentile(per_perimeter, 0.1), percentile(per_perimeter, 0.9));
+  for (std::size_t i = 0; i < all[0].led_area_px.size(); ++i)
+    if (all[0].led_area_px[i] < 60) small.push_back(all[0].led_area_diff_px[i]);
+  std::printf(
+      "robot LEDs seen in both: %zu, area pixels − projected: median %.2f px², p1 %.2f, "
+      "p99 %.2f; under 60 px²: %zu, median %.2f, min %.2f, max %.2f\n",
+      all[0].led_area_px.size(), percentile(all[0].led_area_diff_px, 0.5),
+      percentile(all[0].led_area_diff_px, 0.01), percentile(all[0].led_area_diff_px, 0.99),
+      small.size(), percentile(small, 0.5), percentile(small, 0.0), percentile(small, 1.0));
   for (const Tally& t : all) {
     ASSERT_GT(t.frames, 100);
     EXPECT_LE(percentile(t.err_px, 0.5), 1.0);

@@ -162,31 +162,37 @@ void add(const std::vector<Points>& measured, const std::vector<Points>& exact,
     }
   }
 }
-/// Pixels and the projected model over the same frames of each scenario.
-void measure(const char* file, Accumulators& pixels, Accumulators& model) {
+/// Pixels, the projected model, and the model this one replaced (a fresh 0.3 px Gaussian every
+/// frame) over the same frames of each scenario.
+void measure(const char* file, Accumulators& pixels, Accumulators& model, Accumulators& iid) {
   const Scenario sc = load_scenario(file);
+  const Scenario iid_sc = load_scenario(file, {{"observer.projected_noise_px", "0.3"},
+                                               {"observer.projected_noise_corr_px", "0"},
+                                               {"observer.projected_noise_frame_px", "0"}});
   const std::vector<WorldSnapshot> frames = trial_frames(sc, 40);
   render::SceneRenderer renderer(context(), sc, 11);
   const auto sizes = trial::marker_size_map(sc, renderer.overhead_model());
   observer::Detector detector(sc.observer);
   detector.set_marker_sizes(sizes);
-  projected::ProjectedObserver noisy(
-      sc, renderer.overhead_model(), [&sizes] { return sizes; }, 11);
-  projected::ProjectedObserver exact(
-      sc, renderer.overhead_model(), [&sizes] { return sizes; }, 11);
-  std::vector<Points> px, pr, ex;
+  auto observer = [&](const Scenario& s) {
+    return projected::ProjectedObserver(
+        s, renderer.overhead_model(), [&sizes] { return sizes; }, 11);
+  };
+  projected::ProjectedObserver noisy = observer(sc), old = observer(iid_sc), exact = observer(sc);
+  std::vector<Points> px, pr, po, ex;
   std::uint32_t seq = 0;
   for (const WorldSnapshot& s : frames) {
     ex.push_back(points(exact.detect_exact(s)));
     if (ex.size() > 1) pair_markers(ex[ex.size() - 2], ex.back());
     px.push_back(points(detector.detect(renderer.render_overhead(s), seq, s.time_s)));
     pr.push_back(points(noisy.detect(s, seq, s.time_s)));
-    pair_markers(ex.back(), px.back());
-    pair_markers(ex.back(), pr.back());
+    po.push_back(points(old.detect(s, seq, s.time_s)));
+    for (Points* p : {&px.back(), &pr.back(), &po.back()}) pair_markers(ex.back(), *p);
     ++seq;
   }
   add(px, ex, pixels);
   add(pr, ex, model);
+  add(po, ex, iid);
 }
 
 void print(const char* kind, const char* what, const Stats& s) {
@@ -195,9 +201,27 @@ void print(const char* kind, const char* what, const Stats& s) {
               s.lag1);
 }
 
+/// What of `m` is outside the tolerances around the pixel figures `p` (empty: nothing).
+/// Tolerances: a quarter of the pixel figure (0.4 of it at rest, where it is 0.03 px), 0.1 px of
+/// bias, 0.15 of lag-1 autocorrelation.
+std::string mismatch(const Stats& p, const Stats& m) {
+  std::string out;
+  auto check = [&](const char* what, double a, double b, double tol) {
+    if (!(std::abs(a - b) <= tol)) out += std::string(what) + " ";
+  };
+  check("bias_x", m.bias_x, p.bias_x, 0.1);
+  check("bias_y", m.bias_y, p.bias_y, 0.1);
+  check("sd", m.sd, p.sd, 0.25 * p.sd);
+  check("rest_step", m.rest_step, p.rest_step, 0.4 * p.rest_step);
+  check("move_step", m.move_step, p.move_step, 0.25 * p.move_step);
+  check("lag1", m.lag1, p.lag1, 0.15);
+  return out;
+}
+
 TEST(ProjectedNoise, ErrorModelMatchesThePixelDetector) {
-  Accumulators pixels, model;
-  for (const char* f : {"scenarios/exp_a.yaml", "scenarios/exp_b.yaml"}) measure(f, pixels, model);
+  Accumulators pixels, model, iid;
+  for (const char* f : {"scenarios/exp_a.yaml", "scenarios/exp_b.yaml"})
+    measure(f, pixels, model, iid);
   std::printf(
       "| points | source | points | bias x px | bias y px | SD px | step at rest px (pairs) | "
       "step in motion px (pairs) | lag-1 autocorrelation in motion |\n|---|---|---|---|---|---|---|"
@@ -205,21 +229,17 @@ TEST(ProjectedNoise, ErrorModelMatchesThePixelDetector) {
   for (int k = 0; k < kKinds; ++k) {
     print(kKindNames[k], "pixels", pixels[k].stats());
     print(kKindNames[k], "projected model", model[k].stats());
+    print(kKindNames[k], "i.i.d. 0.3 px (the model before)", iid[k].stats());
   }
   // The markers make the box's path (PE counts every step of it); all points pooled as well.
-  // Tolerances: a quarter of the pixel figure (0.4 at rest, where it is 0.03 px); the i.i.d.
-  // 0.3 px model this replaced gave SD 0.28, step in motion 0.42 px, lag-1 0.0.
   for (const Kind k : {kMarkers, kAll}) {
     SCOPED_TRACE(kKindNames[k]);
-    const Stats p = pixels[k].stats(), m = model[k].stats();
+    const Stats p = pixels[k].stats();
     ASSERT_GT(p.rest_n, 300);
     ASSERT_GT(p.move_n, 300);
-    EXPECT_NEAR(m.bias_x, p.bias_x, 0.1);
-    EXPECT_NEAR(m.bias_y, p.bias_y, 0.1);
-    EXPECT_NEAR(m.sd, p.sd, 0.25 * p.sd);
-    EXPECT_NEAR(m.rest_step, p.rest_step, 0.4 * p.rest_step);
-    EXPECT_NEAR(m.move_step, p.move_step, 0.25 * p.move_step);
-    EXPECT_NEAR(m.lag1, p.lag1, 0.15);
+    EXPECT_EQ(mismatch(p, model[k].stats()), "");
+    // The same test tells the model before from the pixels.
+    EXPECT_NE(mismatch(p, iid[k].stats()), "");
   }
 }
 
