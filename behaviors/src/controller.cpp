@@ -129,7 +129,7 @@ double Controller::last_push_duration_s() const {
   return impl_->cooperative.last_push_s();
 }
 const RedBlob& Controller::last_blob() const {
-  return impl_->context.senses().blob;
+  return impl_->context.last_blob();
 }
 int Controller::backoff_streak() const {
   return impl_->context.backoff_streak;
@@ -309,20 +309,20 @@ double StateContext::spin(double ccw_rad) {
 }
 
 const RedBlob& StateContext::blob() {
-  if (eye_read_) return senses_.blob;
+  if (eye_read_) return blob_;
   eye_read_ = true;
   if (camera_ == nullptr) {
-    senses_.blob = RedBlob{};
-    senses_.blob.dark = true;
-    return senses_.blob;
+    blob_ = RedBlob{};
+    blob_.dark = true;
+    return blob_;
   }
   const ImageRgb& frame = camera_->latest();
   // One scan per new frame: the control rate may exceed the eye's frame rate.
   if (frame.seq != blob_seq_ || frame.seq == 0) {
-    senses_.blob = detect_red_blob(frame, blob_config_);
+    blob_ = detect_red_blob(frame, blob_config_);
     blob_seq_ = frame.seq;
   }
-  return senses_.blob;
+  return blob_;
 }
 
 int StateContext::ir_front() const {

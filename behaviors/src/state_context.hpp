@@ -23,7 +23,6 @@ struct Senses {
   BoxMeasure measure;  ///< the last valid one
   PixelPoint self;     ///< our top marker in the Observer image
   IrReadings ir;
-  RedBlob blob;  ///< the last frame's blob StateContext::blob() scanned (read it through that)
   std::vector<PeerStatus> peers;  ///< the others' flags, stale ones taken as INACTIVE
   /// The Observer is lost and the robot carries on with its own eye and IR (observer_fallback):
   /// no point above is valid; StateContext::decided holds the last Δ decision.
@@ -80,6 +79,8 @@ class StateContext {
   /// The eye's red blob this tick: the camera's latest frame is read (and scanned if new) when a
   /// state first asks, so a tick whose state does not look costs no frame.
   const RedBlob& blob();
+  /// The blob blob() last returned (no camera read).
+  const RedBlob& last_blob() const { return blob_; }
 
   void drive(double left_mps, double right_mps) {
     left_mps_ = left_mps;
@@ -141,8 +142,9 @@ class StateContext {
   Senses senses_;
   const RedBlobConfig blob_config_;
   Camera* camera_ = nullptr;
-  bool eye_read_ = false;       ///< blob() has read the camera this tick
-  std::uint32_t blob_seq_ = 0;  ///< the frame senses_.blob was scanned from
+  bool eye_read_ = false;  ///< blob() has read the camera this tick
+  RedBlob blob_;
+  std::uint32_t blob_seq_ = 0;  ///< the frame blob_ was scanned from
   double left_mps_ = 0.0;
   double right_mps_ = 0.0;
   Status status_ = Status::kInactive;
