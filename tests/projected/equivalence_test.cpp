@@ -255,18 +255,18 @@ TEST(ProjectedEquivalence, PointsAndValidityMatchThePixelPipeline) {
     EXPECT_LE(percentile(t.err_px, 0.99), 3.0);
     EXPECT_GE(static_cast<double>(t.agree) / t.frames, 0.99);
   }
-  // The shipped pinhole eye: the same bounds.
-  EXPECT_LE(percentile(all[0].eye_err_px, 0.5), 1.0);
-  EXPECT_LE(percentile(all[0].eye_err_px, 0.99), 3.0);
-  EXPECT_GE(static_cast<double>(all[0].eye_agree) / all[0].eye_frames, 0.99);
-  // The wide lens: the render fills the image corners beyond its pinhole source with that
-  // source's edge pixels (eye_lens.hpp), which no geometry reproduces; a red marker at the
-  // source's edge smears there. At the real lens's 131° (the lab files' eye) that region is
-  // large: measured median 2.6 px, p99 30 px (A), readings agree in 95–99 % of frames. A known
-  // gap of the projected eye, not within the 1 px / 3 px (docs/experiments.md).
-  EXPECT_LE(percentile(all[1].eye_err_px, 0.5), 3.0);
-  EXPECT_LE(percentile(all[1].eye_err_px, 0.99), 35.0);
-  EXPECT_GE(static_cast<double>(all[1].eye_agree) / all[1].eye_frames, 0.95);
+  // Both eyes: the same bounds. The wide lens's image corners lie beyond its pinhole source
+  // and take the source's edge pixels (eye_lens.hpp); the projected eye counts that smear.
+  for (const Tally& t : all) {
+    EXPECT_LE(percentile(t.eye_err_px, 0.5), 1.0);
+    EXPECT_LE(percentile(t.eye_err_px, 0.99), 3.0);
+    EXPECT_GE(static_cast<double>(t.eye_agree) / t.eye_frames, 0.99);
+  }
+  std::printf(
+      "eye (equisolid) all scenarios: %d frames, column error median %.2f px, p99 %.2f px, "
+      "agrees %.1f %%\n",
+      all[1].eye_frames, percentile(all[1].eye_err_px, 0.5), percentile(all[1].eye_err_px, 0.99),
+      100.0 * all[1].eye_agree / std::max(1, all[1].eye_frames));
 }
 
 }  // namespace

@@ -52,6 +52,41 @@ TEST(Eye, FramedSourceGivesTheSameImage) {
   }
 }
 
+// The image corners beyond the source take the source's edge pixel that source_point names
+// (the projected eye counts a marker's smear there from it): a source that changes along one
+// axis only shows it exactly.
+TEST(Eye, CornersTakeTheEdgePixelSourcePointNames) {
+  const Scenario sc = arena1();
+  EyeCameraConfig eye = sc.eye;
+  eye.lens = EyeLens::kEquisolid;
+  eye.hfov_rad = deg(131);
+  const EyeLensMap map(eye);
+  const cv::Size size = map.source_size();
+  for (int axis = 0; axis < 2; ++axis) {
+    cv::Mat line(axis == 0 ? cv::Size(size.width, 1) : cv::Size(1, size.height), CV_8UC4);
+    cv::randu(line, 0, 256);
+    cv::Mat source;
+    cv::repeat(line, axis == 0 ? size.height : 1, axis == 0 ? 1 : size.width, source);
+    cv::Mat image;
+    map.apply(source, image);
+    const int n = axis == 0 ? size.width : size.height;
+    int corners = 0;
+    for (int v = 0; v < image.rows; ++v) {
+      for (int u = 0; u < image.cols; ++u) {
+        const cv::Point2d p = map.source_point(u, v);
+        const double c = axis == 0 ? p.x : p.y;
+        if (c >= -0.5 && c <= n - 0.5) continue;
+        ++corners;
+        const int edge = c < 0 ? 0 : n - 1;
+        const cv::Vec4b want =
+            axis == 0 ? line.at<cv::Vec4b>(0, edge) : line.at<cv::Vec4b>(edge, 0);
+        ASSERT_EQ(image.at<cv::Vec4b>(v, u), want) << u << "," << v;
+      }
+    }
+    EXPECT_GT(corners, 100) << axis;
+  }
+}
+
 TEST(Eye, FrameShape) {
   const Scenario sc = arena1();
   SceneRenderer r(context(), sc);

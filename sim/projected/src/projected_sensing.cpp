@@ -269,10 +269,148 @@ observer::Detections ProjectedObserver::detect_exact(const WorldSnapshot& snap) 
   return d;
 }
 
+namespace {
+
+/// Even–odd test: is `q` inside the simple polygon `p`?
+bool inside(const Polygon& p, const cv::Point2d& q) {
+  bool in = false;
+  for (std::size_t i = 0, j = p.size() - 1; i < p.size(); j = i++) {
+    if ((p[i].y > q.y) != (p[j].y > q.y) &&
+        q.x < p[j].x + (p[i].x - p[j].x) * (q.y - p[j].y) / (p[i].y - p[j].y))
+      in = !in;
+  }
+  return in;
+}
+
+/// Inside the region's image and in none of its hidden parts.
+bool visible_at(const Region& r, const cv::Point2d& q) {
+  if (r.image.size() < 3 || !inside(r.image, q)) return false;
+  for (const Polygon& h : r.hidden)
+    if (h.size() >= 3 && inside(h, q)) return false;
+  return true;
+}
+
+/// 0 for marker A's faces, 1 for B's, −1 for anything else.
+int marker_index(const Region& r) {
+  return r.face->cls == FaceClass::kMarkerA ? 0 : r.face->cls == FaceClass::kMarkerB ? 1 : -1;
+}
+
+}  // namespace
+
 // The eye: its pinhole source model per snapshot, and the equisolid lens's mapping.
 struct ProjectedEye::Lens {
-  explicit Lens(const EyeCameraConfig& eye) : map(eye) {}
+  explicit Lens(const EyeCameraConfig& eye) : map(eye) {
+    if (map.pinhole()) return;
+    // The image pixels whose rays miss the source (the corners): the remap gives each the
+    // source's edge pixel its ray is clamped to (eye_lens.hpp), so a red marker at the
+    // source's edge smears there.
+    const cv::Size src = map.source_size();
+    // The source's edge pixel centres (0 and size − 1) as tangents off its axis.
+    edge_tan_x = 0.5 * (src.width - 1) / map.focal_px();
+    edge_tan_y = 0.5 * (src.height - 1) / map.focal_px();
+    for (int v = 0; v < eye.height_px; ++v) {
+      for (int u = 0; u < eye.width_px; ++u) {
+        const cv::Point2d s = map.source_point(u, v);
+        if (s.x >= -0.5 && s.x <= src.width - 0.5 && s.y >= -0.5 && s.y <= src.height - 0.5)
+          continue;
+        const cv::Point2d t(std::clamp(s.x, 0.0, src.width - 1.0),
+                            std::clamp(s.y, 0.0, src.height - 1.0));
+        // By the source edge its taps lie on, ordered along it.
+        const bool on_x = t.x != s.x;
+        const std::size_t side = on_x ? (s.x < 0 ? 0 : 1) : (s.y < 0 ? 2 : 3);
+        sides[side].push_back({cv::Point(u, v), t, on_x ? t.y : t.x});
+      }
+    }
+    for (std::vector<Tap>& side : sides)
+      std::sort(side.begin(), side.end(),
+                [](const Tap& a, const Tap& b) { return a.along < b.along; });
+  }
+  /// True when the face reaches the source's edge pixel centres (where the clamped taps lie)
+  /// or the near plane: then its image may smear. A convex face within them cannot.
+  bool reaches_source_edge(const Face& f, const Projector& p) const {
+    for (const cv::Vec3d& v : f.vertices) {
+      const cv::Vec3d c = p.R * v + p.t;
+      if (c[2] <= p.near_m || std::abs(c[0]) >= edge_tan_x * c[2] ||
+          std::abs(c[1]) >= edge_tan_y * c[2])
+        return true;
+    }
+    return false;
+  }
+  /// The source pinhole of the eye posed at `p`.
+  Projector source(const Projector& p) const {
+    Projector q = p;
+    q.size = map.source_size();
+    const double fs = map.focal_px();
+    const double cx = 0.5 * (q.size.width - 1), cy = 0.5 * (q.size.height - 1);
+    q.image = [fs, cx, cy](const cv::Vec3d& c) {
+      return cv::Point2d(cx + fs * c[0] / c[2], cy + fs * c[1] / c[2]);
+    };
+    q.edge_steps = 1;
+    q.tan_x = q.tan_y = 0;  // the frame is the source's
+    return q;
+  }
+
+  /// Adds to each marker's moments and box the corner pixels that take a source point the
+  /// marker covers, one pixel each, as the remap smears its edge pixels (the regions are the
+  /// eye image's, `p` its projector).
+  void smear(const std::vector<Solid>& solids, const Projector& p,
+             const std::vector<Region>& regions, std::array<Moments, 2>& m,
+             std::array<cv::Rect2d, 2>& box, std::array<bool, 2>& any) const {
+    unsigned classes = 0;
+    for (const Region& r : regions) {
+      const int k = marker_index(r);
+      if (k < 0) continue;
+      if (reaches_source_edge(*r.face, p)) classes |= 1u << static_cast<unsigned>(r.face->cls);
+    }
+    if (!classes) return;
+    const std::vector<Region> in_source = visible_regions(solids, source(p), classes);
+    std::array<std::array<std::vector<char>, 4>, 2> taken;  // per marker and side
+    for (const Region& r : in_source) {
+      const int k = marker_index(r);
+      if (k < 0 || r.image.empty()) continue;
+      double x0 = r.image[0].x, x1 = x0, y0 = r.image[0].y, y1 = y0;
+      for (const cv::Point2d& q : r.image) {
+        x0 = std::min(x0, q.x), x1 = std::max(x1, q.x);
+        y0 = std::min(y0, q.y), y1 = std::max(y1, q.y);
+      }
+      const cv::Size src = map.source_size();
+      // The sides the region's box reaches, and the stretch of each along it.
+      const std::array<bool, 4> reach = {x0 <= 0, x1 >= src.width - 1, y0 <= 0,
+                                         y1 >= src.height - 1};
+      for (std::size_t side = 0; side < 4; ++side) {
+        if (!reach[side]) continue;
+        const std::vector<Tap>& taps = sides[side];
+        const double lo = side < 2 ? y0 : x0, hi = side < 2 ? y1 : x1;
+        auto i = std::lower_bound(taps.begin(), taps.end(), lo,
+                                  [](const Tap& t, double v) { return t.along < v; });
+        std::vector<char>& hit = taken[static_cast<std::size_t>(k)][side];
+        hit.resize(taps.size(), 0);
+        for (; i != taps.end() && i->along <= hi; ++i) {
+          char& done = hit[static_cast<std::size_t>(i - taps.begin())];
+          if (done || !visible_at(r, i->taps)) continue;
+          done = 1;
+          Moments one;
+          one.m00 = 1;
+          one.m10 = i->image.x;
+          one.m01 = i->image.y;
+          m[k] += one;
+          const cv::Rect2d b(i->image.x - 0.5, i->image.y - 0.5, 1, 1);
+          box[k] = any[k] ? (box[k] | b) : b;
+          any[k] = true;
+        }
+      }
+    }
+  }
+
+  struct Tap {
+    cv::Point image;   ///< the eye-image pixel
+    cv::Point2d taps;  ///< the source point it takes, source pixels
+    double along;      ///< that point's place along its source edge
+  };
   render::EyeLensMap map;
+  /// The corner pixels by the source edge they take: x = 0, x = w − 1, y = 0, y = h − 1.
+  std::array<std::vector<Tap>, 4> sides;
+  double edge_tan_x = 0, edge_tan_y = 0;  ///< reaches_source_edge's bounds
 };
 
 ProjectedEye::ProjectedEye(const Scenario& scenario)
@@ -329,14 +467,11 @@ void ProjectedEye::read(const WorldSnapshot& snap, int robot_index, ImageRgb& fr
   const unsigned markers = (1u << static_cast<unsigned>(FaceClass::kMarkerA)) |
                            (1u << static_cast<unsigned>(FaceClass::kMarkerB));
   const std::vector<Region> regions = visible_regions(solids, p, markers);
-  if (own) std::swap(parked, *own);
   std::array<Moments, 2> m;
   std::array<cv::Rect2d, 2> box;
   std::array<bool, 2> any{};
   for (const Region& r : regions) {
-    const int k = r.face->cls == FaceClass::kMarkerA   ? 0
-                  : r.face->cls == FaceClass::kMarkerB ? 1
-                                                       : -1;
+    const int k = marker_index(r);
     if (k < 0) continue;
     m[k] += r.visible;
     std::vector<cv::Point2f> pts(r.image.begin(), r.image.end());
@@ -344,6 +479,8 @@ void ProjectedEye::read(const WorldSnapshot& snap, int robot_index, ImageRgb& fr
     box[k] = any[k] ? (box[k] | b) : b;
     any[k] = true;
   }
+  if (!lens_->map.pinhole()) lens_->smear(solids, p, regions, m, box, any);
+  if (own) std::swap(parked, *own);
   scan.red_pixels = m[0].m00 + m[1].m00;
   // Markers whose images touch are one 4-connected blob.
   if (any[0] && any[1]) {

@@ -35,17 +35,12 @@ EyeSource eye_source(const EyeCameraConfig& eye) {
 EyeLensMap::EyeLensMap(const EyeCameraConfig& eye)
     : eye_(eye), f_(lens_focal_px(eye)), source_(eye_source(eye)) {
   if (pinhole()) return;
-  const double cx = 0.5 * (eye.width_px - 1), cy = 0.5 * (eye.height_px - 1);
-  const double fs = source_.focal_px;
-  const double scx = 0.5 * (source_.size.width - 1), scy = 0.5 * (source_.size.height - 1);
   cv::Mat mx(eye.height_px, eye.width_px, CV_32F), my(eye.height_px, eye.width_px, CV_32F);
   for (int v = 0; v < eye.height_px; ++v) {
     for (int u = 0; u < eye.width_px; ++u) {
-      const double dx = u - cx, dy = v - cy, r = std::hypot(dx, dy);
-      // tan θ / r: the source's scale along this radius (1/f at the centre).
-      const double k = r > 1e-9 ? std::tan(std::min(equisolid_theta(r, f_), 1.55)) / r : 1.0 / f_;
-      mx.at<float>(v, u) = static_cast<float>(scx + fs * k * dx);
-      my.at<float>(v, u) = static_cast<float>(scy + fs * k * dy);
+      const cv::Point2d s = source_point(u, v);
+      mx.at<float>(v, u) = static_cast<float>(s.x);
+      my.at<float>(v, u) = static_cast<float>(s.y);
     }
   }
   cv::convertMaps(mx, my, map1_, map2_, CV_16SC2);
@@ -82,6 +77,17 @@ void EyeLensMap::apply(const cv::Mat& source_rgba, cv::Mat& eye_rgba) const {
     return;
   }
   cv::remap(source_rgba, eye_rgba, map1_, map2_, cv::INTER_LINEAR, cv::BORDER_REPLICATE);
+}
+
+cv::Point2d EyeLensMap::source_point(double u, double v) const {
+  if (pinhole()) return {u, v};
+  const double cx = 0.5 * (eye_.width_px - 1), cy = 0.5 * (eye_.height_px - 1);
+  const double fs = source_.focal_px;
+  const double scx = 0.5 * (source_.size.width - 1), scy = 0.5 * (source_.size.height - 1);
+  const double dx = u - cx, dy = v - cy, r = std::hypot(dx, dy);
+  // tan θ / r: the source's scale along this radius (1/f at the centre).
+  const double k = r > 1e-9 ? std::tan(std::min(equisolid_theta(r, f_), 1.55)) / r : 1.0 / f_;
+  return {scx + fs * k * dx, scy + fs * k * dy};
 }
 
 cv::Point2d EyeLensMap::project(const cv::Vec3d& ray) const {

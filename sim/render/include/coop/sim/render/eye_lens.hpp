@@ -36,6 +36,9 @@ class EyeLensMap {
   /// Copies the edge pixels of `framed`'s interior onto its one-pixel frame.
   static void replicate_edge(cv::Mat& framed);
 
+  /// Where eye-image point (u, v) samples the source, source pixels (unclamped: beyond the
+  /// source for the corners). The identity for a pinhole lens.
+  cv::Point2d source_point(double u, double v) const;
   /// Where a ray (camera frame: x right, y down, z forward) lands in the eye image, pixels.
   cv::Point2d project(const cv::Vec3d& ray) const;
 
